@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.25)
+project(drnsim VERSION 0.1.0 LANGUAGES CXX)
+
+# drnsim — dynamic radar network simulator.
+# Module graph (one library per folder of src/, dependencies one-way; docs/architecture.md):
+#   core → scene → {geometry, physics} → grid → sensing → mapping → learning → mission
+#        → experiment → cli
+# Modules not yet written are not listed below.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DRNSIM_WERROR "Treat warnings in project code as errors" ON)
+option(DRNSIM_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(DRNSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DRNSIM_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+# ---- third-party (Debian 12 packages; see docs/dependencies.md) --------------------------
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+find_package(yaml-cpp 0.7 CONFIG REQUIRED)
+find_package(fmt 9 CONFIG REQUIRED)
+find_package(spdlog 1.10 CONFIG REQUIRED)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+find_package(CLI11 2 CONFIG REQUIRED)
+find_package(TBB 2021 CONFIG REQUIRED)
+find_package(embree 3 CONFIG REQUIRED)
+find_package(assimp 5.2 CONFIG REQUIRED)
+find_package(octomap CONFIG REQUIRED)
+find_package(Bullet MODULE REQUIRED)
+find_package(PNG 1.6 REQUIRED)
+
+# Bullet's Debian config is broken; wrap the module's variables in a target.
+add_library(drnsim_bullet INTERFACE)
+target_include_directories(drnsim_bullet SYSTEM INTERFACE ${BULLET_INCLUDE_DIRS})
+target_link_libraries(drnsim_bullet INTERFACE ${BULLET_LIBRARIES})
+add_library(Bullet::Bullet ALIAS drnsim_bullet)
+
+# Embree's imported target lacks SYSTEM; re-export its headers as system headers.
+get_target_property(_embree_inc embree INTERFACE_INCLUDE_DIRECTORIES)
+add_library(drnsim_embree INTERFACE)
+target_link_libraries(drnsim_embree INTERFACE embree TBB::tbb)
+if(_embree_inc)
+  target_include_directories(drnsim_embree SYSTEM INTERFACE ${_embree_inc})
+endif()
+add_library(Embree::Embree ALIAS drnsim_embree)
+
+# ---- project-wide flags ------------------------------------------------------------------
+add_library(drnsim_warnings INTERFACE)
+target_compile_options(drnsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       $<$<BOOL:${DRNSIM_WERROR}>:-Werror>)
+if(DRNSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# drnsim_add_module(NAME SOURCES ... DEPS ...): one library per src/ folder.
+function(drnsim_add_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(drnsim_${name} ${M_SOURCES})
+  add_library(drnsim::${name} ALIAS drnsim_${name})
+  target_include_directories(drnsim_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(drnsim_${name} PUBLIC ${M_DEPS} PRIVATE drnsim_warnings)
+endfunction()
+
+add_subdirectory(src/core)
+add_subdirectory(src/scene)
+add_subdirectory(src/geometry)
+add_subdirectory(src/physics)
+add_subdirectory(src/grid)
+add_subdirectory(src/learning)
+add_subdirectory(src/cli)
+
+if(DRNSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest 1.12 REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(DRNSIM_BUILD_BENCH)
+  find_package(benchmark 1.7 CONFIG REQUIRED)
+  add_subdirectory(bench)
+endif()

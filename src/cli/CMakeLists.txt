@@ -1,0 +1,7 @@
+# cli: the drnsim executable — subcommands over the library modules.
+add_library(drnsim_cli_lib scene_commands.cc)
+target_include_directories(drnsim_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(drnsim_cli_lib PUBLIC drnsim::grid CLI11::CLI11 nlohmann_json::nlohmann_json
+                      PRIVATE drnsim_warnings)
+add_executable(drnsim main.cc)
+target_link_libraries(drnsim PRIVATE drnsim_cli_lib drnsim_warnings)

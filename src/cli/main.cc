@@ -1,0 +1,37 @@
+// drnsim — command-line entry point. Bad input exits with code 2 and one message naming the
+// file, the key or line, the value and what was expected.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "drnsim/core/error.h"
+#include "drnsim/core/version.h"
+#include "scene_commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "drnsim — dynamic radar network simulator: UAV teams that learn to find radio "
+      "targets while mapping indoor scenes with a 140 GHz radar"};
+  app.set_version_flag("--version", std::string("drnsim ") + drnsim::Version());
+  app.require_subcommand(1);
+  drnsim::cli::AddSceneCommands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const drnsim::InputError& e) {
+    std::fprintf(stderr, "drnsim: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "drnsim: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,140 @@
+#include "scene_commands.h"
+
+#include <fmt/format.h>
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "drnsim/core/version.h"
+#include "drnsim/grid/grid_model.h"
+#include "drnsim/grid/map_export.h"
+#include "drnsim/scene/mesh_export.h"
+
+namespace drnsim::cli {
+namespace {
+
+nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json SceneInfoJson(const grid::GridModel& m) {
+  const auto& soup = m.soup();
+  const auto& g = m.grid();
+  scene::Aabb b = soup.Bounds();
+  nlohmann::json j;
+  j["scene"] = m.spec().name;
+  j["file"] = m.spec().file;
+  j["triangles"] = soup.num_triangles();
+  j["vertices"] = soup.num_vertices();
+  j["materials"] = soup.material_names;
+  j["bounds_min_m"] = Vec(b.min);
+  j["bounds_max_m"] = Vec(b.max);
+  j["extent_m"] = Vec(b.extent());
+  j["grid"] = {{"width", g.width()},
+               {"height", g.height()},
+               {"cell_m", g.cell_m()},
+               {"altitude_m", g.altitude_m()},
+               {"origin_m", {g.origin_m().x(), g.origin_m().y()}}};
+  j["cells"] = g.num_cells();
+  j["free_cells"] = g.free_cells().size();
+  j["uav_radius_m"] = m.spec().uav_radius_m;
+  j["uavs"] = nlohmann::json::array();
+  for (const auto& u : m.uav_starts()) {
+    Eigen::Vector2i c = g.Coords(u.cell);
+    j["uavs"].push_back({{"cell", {c.x(), c.y()}}, {"heading_deg", u.heading_deg}});
+  }
+  j["targets"] = nlohmann::json::array();
+  for (const auto& t : m.targets()) {
+    Eigen::Vector2i c = g.Coords(t.cell);
+    j["targets"].push_back({{"name", t.name},
+                            {"cell", {c.x(), c.y()}},
+                            {"position_m", Vec(t.position_m)},
+                            {"power_dbm", t.power_dbm}});
+  }
+  j["drnsim_version"] = Version();
+  return j;
+}
+
+void PrintSceneInfo(const grid::GridModel& m) {
+  nlohmann::json j = SceneInfoJson(m);
+  const auto& b = m.soup().Bounds();
+  fmt::print("scene       {} ({})\n", m.spec().name, m.spec().file);
+  fmt::print("triangles   {} ({} vertices, materials: {})\n", m.soup().num_triangles(),
+             m.soup().num_vertices(), fmt::join(m.soup().material_names, ", "));
+  fmt::print("bounds      [{:.3f}, {:.3f}, {:.3f}] .. [{:.3f}, {:.3f}, {:.3f}] m\n", b.min.x(),
+             b.min.y(), b.min.z(), b.max.x(), b.max.y(), b.max.z());
+  fmt::print("extent      {:.3f} x {:.3f} x {:.3f} m\n", b.extent().x(), b.extent().y(),
+             b.extent().z());
+  const auto& g = m.grid();
+  fmt::print("grid        {} x {} cells of {} m at altitude {} m, origin [{}, {}] m\n", g.width(),
+             g.height(), g.cell_m(), g.altitude_m(), g.origin_m().x(), g.origin_m().y());
+  fmt::print("free cells  {} of {}\n", g.free_cells().size(), g.num_cells());
+  fmt::print("UAVs        {} (radius {} m)\n", m.uav_starts().size(), m.spec().uav_radius_m);
+  for (size_t i = 0; i < m.uav_starts().size(); ++i) {
+    Eigen::Vector2i c = g.Coords(m.uav_starts()[i].cell);
+    fmt::print("  uav {}     cell ({}, {}), heading {} deg\n", i, c.x(), c.y(),
+               m.uav_starts()[i].heading_deg);
+  }
+  fmt::print("targets     {}\n", m.targets().size());
+  for (const auto& t : m.targets()) {
+    Eigen::Vector2i c = g.Coords(t.cell);
+    fmt::print("  {:<9} cell ({}, {}), at [{:.2f}, {:.2f}, {:.2f}] m, {} dBm\n", t.name, c.x(),
+               c.y(), t.position_m.x(), t.position_m.y(), t.position_m.z(), t.power_dbm);
+  }
+}
+
+}  // namespace
+
+void AddSceneCommands(CLI::App& app) {
+  CLI::App* scene = app.add_subcommand("scene", "Inspect and convert scene files");
+  scene->require_subcommand(1);
+
+  {
+    auto* info = scene->add_subcommand("info", "Print a scene's geometry, grid, UAVs and targets");
+    auto file = std::make_shared<std::string>();
+    auto json = std::make_shared<bool>(false);
+    info->add_option("FILE", *file, "scene file or built-in scene name")->required();
+    info->add_flag("--json", *json, "print one JSON object");
+    info->callback([file, json] {
+      auto model = grid::GridModel::Load(*file);
+      if (*json)
+        std::cout << SceneInfoJson(*model).dump(2) << "\n";
+      else
+        PrintSceneInfo(*model);
+    });
+  }
+  {
+    auto* g = scene->add_subcommand(
+        "grid",
+        "Write the ground-truth grid as a ROS map (PREFIX.pgm + PREFIX.yaml) and PREFIX.png");
+    auto file = std::make_shared<std::string>();
+    auto prefix = std::make_shared<std::string>();
+    g->add_option("FILE", *file, "scene file or built-in scene name")->required();
+    g->add_option("--out", *prefix, "output prefix")->required();
+    g->callback([file, prefix] {
+      auto model = grid::GridModel::Load(*file);
+      std::vector<double> p = grid::GroundTruthProbability(model->grid());
+      grid::WriteRosMap(*prefix, model->grid(), p);
+      std::vector<grid::MapMarker> markers;
+      for (const auto& u : model->uav_starts()) markers.push_back({u.cell, 40, 90, 230});
+      for (const auto& t : model->targets()) markers.push_back({t.cell, 220, 40, 40});
+      grid::WriteMapPng(*prefix + ".png", model->grid(), p, markers);
+      fmt::print("wrote {0}.pgm, {0}.yaml, {0}.png ({1} x {2} cells, {3} free)\n", *prefix,
+                 model->grid().width(), model->grid().height(), model->grid().free_cells().size());
+    });
+  }
+  {
+    auto* mesh = scene->add_subcommand("mesh", "Write a scene's triangle soup as an OBJ mesh");
+    auto file = std::make_shared<std::string>();
+    auto out = std::make_shared<std::string>();
+    mesh->add_option("FILE", *file, "scene file or built-in scene name")->required();
+    mesh->add_option("--out", *out, "output .obj path")->required();
+    mesh->callback([file, out] {
+      scene::Scene s = scene::LoadScene(*file);
+      scene::WriteObj(s.soup, *out,
+                      fmt::format("drnsim {} — triangle soup of scene '{}' ({})\nmetres, z up",
+                                  Version(), s.spec.name, s.spec.file));
+      fmt::print("wrote {} ({} triangles)\n", *out, s.soup.num_triangles());
+    });
+  }
+}
+
+}  // namespace drnsim::cli

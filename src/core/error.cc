@@ -1,0 +1,25 @@
+#include "drnsim/core/error.h"
+
+#include <fmt/format.h>
+
+namespace drnsim {
+
+std::string FormatInputError(const std::string& file, int line, const std::string& key,
+                             const std::string& got, const std::string& expected) {
+  std::string where = file.empty() ? std::string("<input>") : file;
+  if (line > 0) where += fmt::format(":{}", line);
+  std::string what = key.empty() ? std::string() : fmt::format(" key '{}':", key);
+  return fmt::format("{}:{} got {}, expected {}", where, what, got, expected);
+}
+
+void ThrowInputError(const std::string& file, int line, const std::string& key,
+                     const std::string& got, const std::string& expected) {
+  throw InputError(FormatInputError(file, line, key, got, expected));
+}
+
+void DemandFailed(const char* condition, const char* file, int line) {
+  throw std::logic_error(
+      fmt::format("drnsim internal error: {} failed at {}:{}", condition, file, line));
+}
+
+}  // namespace drnsim

@@ -1,0 +1,7 @@
+# geometry: Embree BVH over the triangle soup — closest hit, occlusion, batched rays.
+drnsim_add_module(geometry
+  SOURCES ray_scene.cc
+  DEPS drnsim::scene Embree::Embree)
+# sqrt without errno lets GCC vectorise the per-packet normal loop in ClosestHits (≈ 3 % of
+# batched throughput, docs/performance.md); nothing in this module reads errno.
+target_compile_options(drnsim_geometry PRIVATE -fno-math-errno)

@@ -1,0 +1,93 @@
+// Ray casting against the world's triangle soup through an Embree 3 BVH. Every ray the
+// simulator traces goes through here: the target-radio occlusion test (spec §3, L_NLOS when the
+// UAV–target segment hits geometry) and the radar's ray fan (spec §4, echo model). The scene is
+// model, not state (docs/architecture.md): built once from the soup, immutable, and every query
+// is const and safe to call from several threads at once.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include "drnsim/scene/triangle_soup.h"
+
+namespace drnsim::geometry {
+
+/// Hit::triangle of a ray that hit nothing.
+inline constexpr uint32_t kNoHit = std::numeric_limits<uint32_t>::max();
+
+/// A ray segment. `direction` must be a unit vector: then the parameter t along the ray is a
+/// distance in metres, which is what Hit::distance_m and the radar's range bins need (spec §4).
+/// The scene does not normalise it, to keep the hot path free of a square root per ray.
+struct Ray {
+  Eigen::Vector3f origin{0, 0, 0};                         ///< metres
+  Eigen::Vector3f direction{1, 0, 0};                      ///< unit
+  float t_near_m = 0;                                      ///< hits at t ≤ t_near_m are ignored
+  float t_far_m = std::numeric_limits<float>::infinity();  ///< hits at t > t_far_m are ignored
+};
+
+/// The closest hit along a ray, or a miss (hit() false, the defaults below).
+struct Hit {
+  float distance_m = std::numeric_limits<float>::infinity();  ///< t of the hit (unit direction)
+  /// Unit geometric normal of the hit triangle, flipped to face the ray's origin, so that
+  /// cos θ = −normal·direction ≥ 0 is the incidence the echo model needs (spec §4) whichever
+  /// way the mesh's triangles are wound.
+  Eigen::Vector3f normal{0, 0, 0};
+  uint32_t triangle = kNoHit;      ///< index into TriangleSoup::triangles
+  scene::MaterialId material = 0;  ///< TriangleSoup::triangle_material[triangle]
+  bool hit() const { return triangle != kNoHit; }
+};
+
+/// Embree's BVH build quality. kMedium (Embree's default, binned SAH) builds in a few ms for a
+/// building-sized soup; kHigh adds spatial splits for faster rays at several times the build
+/// cost; kLow is the quick Morton builder (docs/performance.md, "Geometry (Embree)").
+enum class BuildQuality { kLow, kMedium, kHigh };
+
+/// An Embree device reported an error (bad argument, out of memory, unsupported CPU). The
+/// message carries Embree's error code and its own text.
+class EmbreeError : public std::runtime_error {
+ public:
+  explicit EmbreeError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/// An Embree device + scene over one TriangleSoup. Non-copyable, movable (a moved-from scene
+/// may only be destroyed or assigned to). The soup is copied into Embree-owned buffers, so it
+/// need not outlive the scene.
+class RayScene {
+ public:
+  /// Builds the BVH. Throws InputError if the soup has no triangles or a non-finite vertex
+  /// (Embree would silently drop such triangles), EmbreeError if Embree fails.
+  explicit RayScene(const scene::TriangleSoup& soup, BuildQuality quality = BuildQuality::kMedium);
+  ~RayScene();
+  RayScene(RayScene&&) noexcept;
+  RayScene& operator=(RayScene&&) noexcept;
+  RayScene(const RayScene&) = delete;
+  RayScene& operator=(const RayScene&) = delete;
+
+  /// The first triangle hit with t_near_m < t ≤ t_far_m (Embree's interval test), or a miss.
+  Hit ClosestHit(const Ray& ray) const;
+  /// Whether any triangle is hit with t_near_m < t ≤ t_far_m. Cheaper than ClosestHit: Embree
+  /// stops at the first hit found. For a segment from a to b: origin a, unit direction
+  /// (b − a)/|b − a|, t_far_m = |b − a| (spec §3, the UAV–target line of sight).
+  bool Occluded(const Ray& ray) const;
+
+  /// ClosestHit for every ray, traced in 16-wide Embree packets (rtcIntersect16); a last,
+  /// partial packet is masked. hits.size() must equal rays.size(). Results equal ClosestHit's.
+  void ClosestHits(std::span<const Ray> rays, std::span<Hit> hits) const;
+  /// Occluded for every ray (rtcOccluded16): occluded[i] = 1 or 0. Sizes must agree.
+  void Occlusions(std::span<const Ray> rays, std::span<uint8_t> occluded) const;
+
+  size_t num_triangles() const;
+  /// Bounds of the soup's triangles (metres).
+  scene::Aabb bounds() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace drnsim::geometry

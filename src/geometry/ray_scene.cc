@@ -1,0 +1,323 @@
+#include "drnsim/geometry/ray_scene.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "drnsim/core/error.h"
+
+namespace drnsim::geometry {
+namespace {
+
+// The soup's arrays are copied into Embree buffers with one memcpy each.
+static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
+static_assert(sizeof(std::array<uint32_t, 3>) == 3 * sizeof(uint32_t));
+
+const char* ErrorCodeName(RTCError code) {
+  switch (code) {
+    case RTC_ERROR_NONE:
+      return "RTC_ERROR_NONE";
+    case RTC_ERROR_UNKNOWN:
+      return "RTC_ERROR_UNKNOWN";
+    case RTC_ERROR_INVALID_ARGUMENT:
+      return "RTC_ERROR_INVALID_ARGUMENT";
+    case RTC_ERROR_INVALID_OPERATION:
+      return "RTC_ERROR_INVALID_OPERATION";
+    case RTC_ERROR_OUT_OF_MEMORY:
+      return "RTC_ERROR_OUT_OF_MEMORY";
+    case RTC_ERROR_UNSUPPORTED_CPU:
+      return "RTC_ERROR_UNSUPPORTED_CPU";
+    case RTC_ERROR_CANCELLED:
+      return "RTC_ERROR_CANCELLED";
+  }
+  return "RTC_ERROR_?";
+}
+
+// Embree reports errors through a C callback, possibly from its build threads. Throwing out of
+// that callback would unwind through Embree's C API, so the callback only records the first
+// error and the constructor throws after each Embree call (Check()).
+struct ErrorSink {
+  std::mutex mutex;
+  RTCError code = RTC_ERROR_NONE;
+  std::string message;
+
+  static void Record(void* user, RTCError code, const char* str) {
+    auto* self = static_cast<ErrorSink*>(user);
+    std::lock_guard lock(self->mutex);
+    if (self->code != RTC_ERROR_NONE) return;
+    self->code = code;
+    self->message = str ? str : "";
+  }
+  void Check(const char* call) {
+    std::lock_guard lock(mutex);
+    if (code == RTC_ERROR_NONE) return;
+    throw EmbreeError(std::string("Embree error in ") + call + ": " + ErrorCodeName(code) +
+                      (message.empty() ? "" : ": " + message));
+  }
+};
+
+struct DeviceDeleter {
+  void operator()(RTCDevice d) const { rtcReleaseDevice(d); }
+};
+struct SceneDeleter {
+  void operator()(RTCScene s) const { rtcReleaseScene(s); }
+};
+struct GeometryDeleter {
+  void operator()(RTCGeometry g) const { rtcReleaseGeometry(g); }
+};
+
+RTCBuildQuality ToEmbree(BuildQuality q) {
+  switch (q) {
+    case BuildQuality::kLow:
+      return RTC_BUILD_QUALITY_LOW;
+    case BuildQuality::kMedium:
+      return RTC_BUILD_QUALITY_MEDIUM;
+    case BuildQuality::kHigh:
+      return RTC_BUILD_QUALITY_HIGH;
+  }
+  return RTC_BUILD_QUALITY_MEDIUM;
+}
+
+// The mask must be all ones: this Embree build has ray masks enabled, and a ray whose mask
+// shares no bit with the geometry's (default ~0) passes through it.
+constexpr unsigned kAllMask = 0xFFFFFFFFu;
+
+inline void FillRay(const Ray& r, RTCRay& out) {
+  out.org_x = r.origin.x();
+  out.org_y = r.origin.y();
+  out.org_z = r.origin.z();
+  out.tnear = r.t_near_m;
+  out.dir_x = r.direction.x();
+  out.dir_y = r.direction.y();
+  out.dir_z = r.direction.z();
+  out.time = 0;
+  out.tfar = r.t_far_m;
+  out.mask = kAllMask;
+  out.id = 0;
+  out.flags = 0;
+}
+
+inline void FillLane(const Ray& r, RTCRay16& out, int i) {
+  out.org_x[i] = r.origin.x();
+  out.org_y[i] = r.origin.y();
+  out.org_z[i] = r.origin.z();
+  out.tnear[i] = r.t_near_m;
+  out.dir_x[i] = r.direction.x();
+  out.dir_y[i] = r.direction.y();
+  out.dir_z[i] = r.direction.z();
+  out.time[i] = 0;
+  out.tfar[i] = r.t_far_m;
+  out.mask[i] = kAllMask;
+  out.id[i] = static_cast<unsigned>(i);
+  out.flags[i] = 0;
+}
+
+// Lanes past the end of a partial packet are masked off; they still hold finite values so that
+// Embree's vector loads read initialised memory.
+inline void FillInactiveLane(RTCRay16& out, int i) {
+  out.org_x[i] = out.org_y[i] = out.org_z[i] = 0;
+  out.tnear[i] = 0;
+  out.dir_x[i] = 1;
+  out.dir_y[i] = out.dir_z[i] = 0;
+  out.time[i] = 0;
+  out.tfar[i] = -std::numeric_limits<float>::infinity();
+  out.mask[i] = 0;
+  out.id[i] = static_cast<unsigned>(i);
+  out.flags[i] = 0;
+}
+
+// 1/|Ng|, negated when Ng points along the ray: Embree's geometric normal is cross(e1, e2) of
+// the triangle as wound, unnormalised, and Hit::normal must be unit and face the ray's origin.
+// The soup drops triangles of (near) zero area, so |Ng| > 0 for every hit. The single-ray and
+// packet paths both go through this function and MakeHit, so they give bit-identical Hits.
+[[gnu::always_inline]] inline float NormalScale(float nx, float ny, float nz, float dx, float dy,
+                                                float dz) {
+  const float inv = 1.0f / std::sqrt(nx * nx + ny * ny + nz * nz);
+  return nx * dx + ny * dy + nz * dz > 0 ? -inv : inv;
+}
+
+// Selects rather than branches on hit/miss: in a building without a ceiling about half of the
+// random rays escape, an unpredictable branch. The material is read at index 0 for a miss
+// (it exists: the soup is not empty) so that the load needs no branch either.
+[[gnu::always_inline]] inline Hit MakeHit(const scene::MaterialId* materials, unsigned geom_id,
+                                          unsigned prim_id, float t, float nx, float ny, float nz,
+                                          float scale) {
+  const bool hit = geom_id != RTC_INVALID_GEOMETRY_ID;
+  Hit h;
+  h.distance_m = hit ? t : std::numeric_limits<float>::infinity();
+  h.normal = hit ? Eigen::Vector3f(nx * scale, ny * scale, nz * scale) : Eigen::Vector3f::Zero();
+  h.triangle = hit ? prim_id : kNoHit;
+  const scene::MaterialId material = materials[hit ? prim_id : 0];
+  h.material = hit ? material : scene::MaterialId{0};
+  return h;
+}
+
+}  // namespace
+
+struct RayScene::Impl {
+  // Declared first so that it outlives the device that calls into it.
+  ErrorSink errors;
+  std::unique_ptr<RTCDeviceTy, DeviceDeleter> device;
+  std::unique_ptr<RTCSceneTy, SceneDeleter> scene;
+  std::vector<scene::MaterialId> triangle_material;
+  scene::Aabb bounds;
+};
+
+RayScene::RayScene(const scene::TriangleSoup& soup, BuildQuality quality)
+    : impl_(std::make_unique<Impl>()) {
+  if (soup.num_triangles() == 0)
+    throw InputError(
+        "RayScene: the geometry is empty (0 triangles); the scene's meshes and plans must "
+        "produce at least one triangle to trace rays against");
+  soup.CheckInvariants();
+  DRNSIM_DEMAND(soup.num_triangles() < RTC_INVALID_GEOMETRY_ID);
+  DRNSIM_DEMAND(soup.num_vertices() < std::numeric_limits<unsigned>::max());
+  for (size_t i = 0; i < soup.vertices.size(); ++i)
+    if (!soup.vertices[i].allFinite())
+      throw InputError("RayScene: vertex " + std::to_string(i) +
+                       " of the geometry is not finite (NaN or infinite coordinate)");
+
+  Impl& m = *impl_;
+  m.device.reset(rtcNewDevice(nullptr));
+  if (!m.device)
+    throw EmbreeError(std::string("Embree error in rtcNewDevice: ") +
+                      ErrorCodeName(rtcGetDeviceError(nullptr)));
+  rtcSetDeviceErrorFunction(m.device.get(), &ErrorSink::Record, &m.errors);
+
+  m.scene.reset(rtcNewScene(m.device.get()));
+  m.errors.Check("rtcNewScene");
+  rtcSetSceneBuildQuality(m.scene.get(), ToEmbree(quality));
+  m.errors.Check("rtcSetSceneBuildQuality");
+
+  std::unique_ptr<RTCGeometryTy, GeometryDeleter> geom(
+      rtcNewGeometry(m.device.get(), RTC_GEOMETRY_TYPE_TRIANGLE));
+  m.errors.Check("rtcNewGeometry");
+  rtcSetGeometryBuildQuality(geom.get(), ToEmbree(quality));
+  // Copies, not shared buffers: Embree reads vertex buffers with 16-byte loads, so the last
+  // vertex needs 4 bytes of padding that a std::vector<Vector3f> does not promise. Buffers
+  // from rtcSetNewGeometryBuffer are padded, and the soup need not outlive the scene.
+  auto* vertices = static_cast<float*>(
+      rtcSetNewGeometryBuffer(geom.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                              3 * sizeof(float), soup.num_vertices()));
+  m.errors.Check("rtcSetNewGeometryBuffer(vertex)");
+  auto* indices = static_cast<uint32_t*>(
+      rtcSetNewGeometryBuffer(geom.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                              3 * sizeof(uint32_t), soup.num_triangles()));
+  m.errors.Check("rtcSetNewGeometryBuffer(index)");
+  DRNSIM_DEMAND(vertices != nullptr && indices != nullptr);
+  std::memcpy(vertices, soup.vertices.data(), soup.num_vertices() * 3 * sizeof(float));
+  std::memcpy(indices, soup.triangles.data(), soup.num_triangles() * 3 * sizeof(uint32_t));
+  rtcCommitGeometry(geom.get());
+  m.errors.Check("rtcCommitGeometry");
+  // Geometry id 0: the soup is one geometry, so Embree's primID is the soup's triangle index.
+  rtcAttachGeometry(m.scene.get(), geom.get());
+  m.errors.Check("rtcAttachGeometry");
+  geom.reset();  // the scene holds its own reference
+  rtcCommitScene(m.scene.get());
+  m.errors.Check("rtcCommitScene");
+
+  m.triangle_material = soup.triangle_material;
+  m.bounds = soup.Bounds();
+}
+
+RayScene::~RayScene() = default;
+RayScene::RayScene(RayScene&&) noexcept = default;
+RayScene& RayScene::operator=(RayScene&&) noexcept = default;
+
+size_t RayScene::num_triangles() const { return impl_->triangle_material.size(); }
+scene::Aabb RayScene::bounds() const { return impl_->bounds; }
+
+Hit RayScene::ClosestHit(const Ray& ray) const {
+  // A context per call (on the stack): nothing shared is written, so concurrent calls are safe.
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  FillRay(ray, rh.ray);
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene.get(), &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return Hit{};
+  const float scale =
+      NormalScale(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z, rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
+  return MakeHit(impl_->triangle_material.data(), rh.hit.geomID, rh.hit.primID, rh.ray.tfar,
+                 rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z, scale);
+}
+
+bool RayScene::Occluded(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay r;
+  FillRay(ray, r);
+  rtcOccluded1(impl_->scene.get(), &context, &r);
+  // Embree marks an occluded ray by setting tfar to −∞ (a ray given t_far = −∞ hits nothing).
+  return r.tfar < ray.t_far_m;
+}
+
+void RayScene::ClosestHits(std::span<const Ray> rays, std::span<Hit> hits) const {
+  DRNSIM_DEMAND(rays.size() == hits.size());
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  alignas(64) int valid[16];
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) float scale[16];
+  const scene::MaterialId* materials = impl_->triangle_material.data();
+  const size_t n = rays.size();
+  for (size_t base = 0; base < n; base += 16) {
+    const int count = static_cast<int>(std::min<size_t>(16, n - base));
+    for (int i = 0; i < count; ++i) {
+      FillLane(rays[base + i], packet.ray, i);
+      valid[i] = -1;
+    }
+    for (int i = count; i < 16; ++i) {
+      FillInactiveLane(packet.ray, i);
+      valid[i] = 0;
+    }
+    for (int i = 0; i < 16; ++i) {
+      packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+      // Embree writes primID and Ng only on a hit; zeros keep the reads below initialised.
+      packet.hit.primID[i] = 0;
+      packet.hit.Ng_x[i] = packet.hit.Ng_y[i] = packet.hit.Ng_z[i] = 0;
+    }
+    rtcIntersect16(valid, impl_->scene.get(), &context, &packet);
+    // All 16 lanes, a fixed trip count over SoA arrays: the compiler vectorises this loop.
+    for (int i = 0; i < 16; ++i)
+      scale[i] = NormalScale(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i],
+                             packet.ray.dir_x[i], packet.ray.dir_y[i], packet.ray.dir_z[i]);
+    for (int i = 0; i < count; ++i)
+      hits[base + i] =
+          MakeHit(materials, packet.hit.geomID[i], packet.hit.primID[i], packet.ray.tfar[i],
+                  packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i], scale[i]);
+  }
+}
+
+void RayScene::Occlusions(std::span<const Ray> rays, std::span<uint8_t> occluded) const {
+  DRNSIM_DEMAND(rays.size() == occluded.size());
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  alignas(64) int valid[16];
+  alignas(64) RTCRay16 packet;
+  const size_t n = rays.size();
+  for (size_t base = 0; base < n; base += 16) {
+    const int count = static_cast<int>(std::min<size_t>(16, n - base));
+    for (int i = 0; i < count; ++i) {
+      FillLane(rays[base + i], packet, i);
+      valid[i] = -1;
+    }
+    for (int i = count; i < 16; ++i) {
+      FillInactiveLane(packet, i);
+      valid[i] = 0;
+    }
+    rtcOccluded16(valid, impl_->scene.get(), &context, &packet);
+    for (int i = 0; i < count; ++i)
+      occluded[base + i] = packet.tfar[i] < rays[base + i].t_far_m ? 1 : 0;
+  }
+}
+
+}  // namespace drnsim::geometry

@@ -1,0 +1,289 @@
+#include "drnsim/learning/cooperation.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+
+#include "drnsim/core/error.h"
+
+namespace drnsim::learning {
+
+namespace {
+
+template <typename E, size_t N>
+using NameTable = std::array<std::pair<E, std::string_view>, N>;
+
+constexpr NameTable<CooperationScheme, 5> kSchemeNames = {{
+    {CooperationScheme::kIndependent, "il"},
+    {CooperationScheme::kCentralized, "cc"},
+    {CooperationScheme::kMaxQ, "dc_maxq"},
+    {CooperationScheme::kBestAbs, "dc_bestabs"},
+    {CooperationScheme::kAvgQ, "dc_avg"},
+}};
+constexpr NameTable<BestAbsMode, 2> kBestAbsNames = {{
+    {BestAbsMode::kSigned, "signed"},
+    {BestAbsMode::kLiteral, "literal"},
+}};
+constexpr NameTable<ShareScope, 3> kScopeNames = {{
+    {ShareScope::kWholeTable, "table"},
+    {ShareScope::kSenderState, "sender_state"},
+    {ShareScope::kReceiverState, "receiver_state"},
+}};
+
+template <typename E, size_t N>
+std::string_view NameOf(const NameTable<E, N>& table, E value) {
+  for (const auto& [e, name] : table) {
+    if (e == value) return name;
+  }
+  return "?";
+}
+
+template <typename E, size_t N>
+E ParseName(const NameTable<E, N>& table, std::string_view names, std::string_view text,
+            const std::string& key) {
+  for (const auto& [e, name] : table) {
+    if (name == text) return e;
+  }
+  ThrowInputError("", 0, key, fmt::format("'{}'", text), fmt::format("one of {}", names));
+}
+
+// The running Q_best of eq. 16 (signed: the entry of largest magnitude with its sign, ties
+// in magnitude → the positive one; literal: the largest magnitude).
+inline double BestAbsStep(BestAbsMode mode, double best, double v) {
+  if (mode == BestAbsMode::kLiteral) return std::max(best, std::abs(v));
+  const double ab = std::abs(best), av = std::abs(v);
+  return (av > ab || (av == ab && v > best)) ? v : best;
+}
+inline double BestAbsInit(BestAbsMode mode, double own) {
+  return mode == BestAbsMode::kLiteral ? std::abs(own) : own;
+}
+
+}  // namespace
+
+std::string_view ToString(CooperationScheme s) { return NameOf(kSchemeNames, s); }
+std::string_view ToString(BestAbsMode m) { return NameOf(kBestAbsNames, m); }
+std::string_view ToString(ShareScope s) { return NameOf(kScopeNames, s); }
+std::string_view CooperationSchemeNames() { return "il, cc, dc_maxq, dc_bestabs, dc_avg"; }
+std::string_view BestAbsModeNames() { return "signed, literal"; }
+std::string_view ShareScopeNames() { return "table, sender_state, receiver_state"; }
+
+CooperationScheme ParseCooperationScheme(std::string_view text, const std::string& key) {
+  return ParseName(kSchemeNames, CooperationSchemeNames(), text, key);
+}
+BestAbsMode ParseBestAbsMode(std::string_view text, const std::string& key) {
+  return ParseName(kBestAbsNames, BestAbsModeNames(), text, key);
+}
+ShareScope ParseShareScope(std::string_view text, const std::string& key) {
+  return ParseName(kScopeNames, ShareScopeNames(), text, key);
+}
+
+void CooperationParams::Validate() const {
+  if (share_every < 1) {
+    ThrowInputError("", 0, "share_every", fmt::format("{}", share_every), "an integer >= 1");
+  }
+  if (!(comm_range_m >= 0.0)) {
+    ThrowInputError("", 0, "comm_range_m", fmt::format("{}", comm_range_m),
+                    "a range >= 0 in metres (inf = unlimited)");
+  }
+}
+
+// eqs. 15–17 for one entry (reference form).
+double CombineEntry(CooperationScheme scheme, BestAbsMode mode, double own,
+                    std::span<const double> others) {
+  switch (scheme) {
+    case CooperationScheme::kIndependent:
+    case CooperationScheme::kCentralized:
+      return own;
+    case CooperationScheme::kMaxQ: {  // eq. 15
+      double best = own;
+      for (double v : others) best = std::max(best, v);
+      return best;
+    }
+    case CooperationScheme::kBestAbs:  // eq. 16
+    case CooperationScheme::kAvgQ: {   // eq. 17
+      double best = BestAbsInit(mode, own);
+      for (double v : others) best = BestAbsStep(mode, best, v);
+      return scheme == CooperationScheme::kBestAbs ? best : 0.5 * (best + own);
+    }
+  }
+  return own;
+}
+
+// ---- NeighbourMask -----------------------------------------------------------------------
+
+NeighbourMask::NeighbourMask(int num_uavs, bool all_connected) : num_uavs_(num_uavs) {
+  DRNSIM_DEMAND(num_uavs >= 0);
+  bits_.assign(static_cast<size_t>(num_uavs) * static_cast<size_t>(num_uavs),
+               all_connected ? 1 : 0);
+}
+
+void NeighbourMask::Set(int receiver, int sender, bool heard) {
+  DRNSIM_DEMAND(receiver >= 0 && receiver < num_uavs_ && sender >= 0 && sender < num_uavs_);
+  bits_[static_cast<size_t>(receiver) * num_uavs_ + sender] = heard ? 1 : 0;
+}
+
+void NeighbourMask::SetSymmetric(int i, int j, bool heard) {
+  Set(i, j, heard);
+  Set(j, i, heard);
+}
+
+void NeighbourMask::SetAll(bool heard) { std::fill(bits_.begin(), bits_.end(), heard ? 1 : 0); }
+
+// ---- TeamQTables -------------------------------------------------------------------------
+
+TeamQTables::TeamQTables(int num_uavs, int num_tasks, int num_states, bool shared)
+    : num_uavs_(num_uavs), shared_(shared) {
+  DRNSIM_DEMAND(num_uavs >= 1);
+  tables_.assign(shared ? 1 : static_cast<size_t>(num_uavs), QTable(num_tasks, num_states));
+}
+
+TeamQTables TeamQTables::For(CooperationScheme scheme, int num_uavs, int num_tasks,
+                             int num_states) {
+  return TeamQTables(num_uavs, num_tasks, num_states, scheme == CooperationScheme::kCentralized);
+}
+
+void TeamQTables::SetZero() {
+  for (auto& t : tables_) t.SetZero();
+}
+
+// ---- QSharing ----------------------------------------------------------------------------
+
+QSharing::QSharing(const CooperationParams& params, int num_uavs, int num_tasks, int num_states)
+    : params_(params), num_uavs_(num_uavs), num_tasks_(num_tasks), num_states_(num_states) {
+  params_.Validate();
+  DRNSIM_DEMAND(num_uavs >= 1 && num_tasks >= 1 && num_states >= 1);
+  if (!IsDistributed(params_.scheme)) return;
+  const size_t m = static_cast<size_t>(num_uavs);
+  const size_t table_size =
+      static_cast<size_t>(num_tasks) * static_cast<size_t>(num_states) * kNumActions;
+  snapshot_.assign(params_.scope == ShareScope::kWholeTable ? m * table_size : m * m * kNumActions,
+                   0.0);
+}
+
+bool QSharing::ShouldShare(int step) const {
+  DRNSIM_DEMAND(step >= 1);
+  return IsDistributed(params_.scheme) && step % params_.share_every == 0;
+}
+
+bool QSharing::AfterStep(int step, TeamQTables& tables, const NeighbourMask& mask,
+                         std::span<const RowKey> keys) {
+  if (!ShouldShare(step)) return false;
+  Exchange(tables, mask, keys);
+  return true;
+}
+
+void QSharing::Exchange(TeamQTables& tables, const NeighbourMask& mask,
+                        std::span<const RowKey> keys) {
+  if (!IsDistributed(params_.scheme)) return;
+  DRNSIM_DEMAND(tables.num_uavs() == num_uavs_ && !tables.shared());
+  DRNSIM_DEMAND(mask.num_uavs() == num_uavs_);
+  for (int i = 0; i < num_uavs_; ++i) {
+    DRNSIM_DEMAND(tables.table(i).num_tasks() == num_tasks_ &&
+                  tables.table(i).num_states() == num_states_);
+  }
+  if (params_.scope == ShareScope::kWholeTable) {
+    ExchangeWholeTable(tables, mask);
+  } else {
+    DRNSIM_DEMAND(keys.size() == static_cast<size_t>(num_uavs_));
+    ExchangeRows(tables, mask, keys);
+  }
+}
+
+// Q_i ← f(own, best) where `best` is the running max (MaxQ) or Q_best (BestAbs, Avg-Q).
+double QSharing::Combine(double own, double best) const {
+  return params_.scheme == CooperationScheme::kAvgQ ? 0.5 * (best + own) : best;  // eq. 17
+}
+
+void QSharing::ExchangeWholeTable(TeamQTables& tables, const NeighbourMask& mask) {
+  const size_t n = tables.table(0).size();
+  // Synchronous: every UAV reads the tables as they were before this exchange.
+  for (int j = 0; j < num_uavs_; ++j) {
+    const auto v = tables.table(j).values();
+    std::copy(v.begin(), v.end(), snapshot_.begin() + static_cast<ptrdiff_t>(j * n));
+  }
+  const bool max_q = params_.scheme == CooperationScheme::kMaxQ;
+  const BestAbsMode mode = params_.best_abs;
+  for (int i = 0; i < num_uavs_; ++i) {
+    // `out` holds the running best, starting from the own entry (eq. 16 literal: |own|).
+    double* out = tables.table(i).values().data();
+    const double* own = snapshot_.data() + i * n;
+    if (!max_q && mode == BestAbsMode::kLiteral) {
+      for (size_t e = 0; e < n; ++e) out[e] = std::abs(own[e]);
+    }
+    for (int j = 0; j < num_uavs_; ++j) {
+      if (j == i || !mask.heard(i, j)) continue;
+      const double* other = snapshot_.data() + j * n;
+      if (max_q) {
+        for (size_t e = 0; e < n; ++e) out[e] = std::max(out[e], other[e]);  // eq. 15
+      } else {
+        for (size_t e = 0; e < n; ++e) out[e] = BestAbsStep(mode, out[e], other[e]);  // eq. 16
+      }
+    }
+    if (params_.scheme == CooperationScheme::kAvgQ) {
+      for (size_t e = 0; e < n; ++e) out[e] = Combine(own[e], out[e]);  // eq. 17
+    }
+  }
+}
+
+// Footnote 8. snapshot_ row (i, j) = Q_i(key_j, ·), taken before any write.
+void QSharing::ExchangeRows(TeamQTables& tables, const NeighbourMask& mask,
+                            std::span<const RowKey> keys) {
+  const size_t m = static_cast<size_t>(num_uavs_);
+  auto snap = [&](size_t owner, size_t key) {
+    return snapshot_.data() + (owner * m + key) * kNumActions;
+  };
+  for (size_t i = 0; i < m; ++i) {
+    for (size_t j = 0; j < m; ++j) {
+      const auto r = tables.table(static_cast<int>(i)).row(keys[j].task, keys[j].state);
+      std::copy(r.begin(), r.end(), snap(i, j));
+    }
+  }
+  const bool max_q = params_.scheme == CooperationScheme::kMaxQ;
+  const BestAbsMode mode = params_.best_abs;
+  auto fold = [&](double best, double v) {  // eq. 15 or eq. 16
+    return max_q ? std::max(best, v) : BestAbsStep(mode, best, v);
+  };
+  auto init = [&](double own) { return max_q ? own : BestAbsInit(mode, own); };
+  for (size_t i = 0; i < m; ++i) {
+    const int ii = static_cast<int>(i);
+    if (params_.scope == ShareScope::kReceiverState) {
+      // Row key_i, from every heard sender's entries of that row: Q_j(key_i, ·).
+      auto out = tables.table(ii).row(keys[i].task, keys[i].state);
+      for (int a = 0; a < kNumActions; ++a) {
+        const double own = snap(i, i)[a];
+        double best = init(own);
+        for (size_t j = 0; j < m; ++j) {
+          if (j != i && mask.heard(ii, static_cast<int>(j))) best = fold(best, snap(j, i)[a]);
+        }
+        out[a] = Combine(own, best);
+      }
+      continue;
+    }
+    // kSenderState: every row key_j of a heard sender j, from the own entry and the entries of
+    // the heard senders whose key is key_j (each such row once).
+    for (size_t j = 0; j < m; ++j) {
+      if (j == i || !mask.heard(ii, static_cast<int>(j))) continue;
+      bool done = false;
+      for (size_t j2 = 0; j2 < j && !done; ++j2) {
+        done = j2 != i && mask.heard(ii, static_cast<int>(j2)) && keys[j2] == keys[j];
+      }
+      if (done) continue;
+      auto out = tables.table(ii).row(keys[j].task, keys[j].state);
+      for (int a = 0; a < kNumActions; ++a) {
+        const double own = snap(i, j)[a];
+        double best = init(own);
+        for (size_t j2 = j; j2 < m; ++j2) {
+          if (j2 != i && mask.heard(ii, static_cast<int>(j2)) && keys[j2] == keys[j]) {
+            best = fold(best, snap(j2, j2)[a]);
+          }
+        }
+        out[a] = Combine(own, best);
+      }
+    }
+  }
+}
+
+}  // namespace drnsim::learning

@@ -1,0 +1,142 @@
+// What a scene file says, as plain parameter structs with units and defaults (spec §1–4).
+// Parsing lives in scene_file.h; nothing here reads YAML.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace drnsim::scene {
+
+/// Where a value came from, so later checks (a UAV start inside a wall, found only once the
+/// grid exists) can name the file, the line and the key.
+struct SourceRef {
+  std::string file;
+  int line = 0;
+  std::string key;
+};
+
+enum class UpAxis { kAuto, kY, kZ };
+
+/// One mesh file imported through assimp.
+struct MeshSource {
+  std::string path;         ///< absolute, or resolved against the scene file's folder
+  double unit_scale = 1.0;  ///< extra factor after the file's own unit (1 = as the file says)
+  UpAxis up_axis = UpAxis::kAuto;  ///< auto: the file's metadata (COLLADA, glTF), else z up
+  Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();  ///< applied last, in metres, z up
+  std::string material = "default";
+  SourceRef ref;
+};
+
+/// A 2-D plan extruded into walls (full height) with optional floor and ceiling planes.
+struct PlanSource {
+  enum class Kind { kAscii, kRosMap } kind = Kind::kAscii;
+  std::string ascii;               ///< kAscii: the plan's text; first line = top row
+  std::string ros_yaml_path;       ///< kRosMap: map_server YAML
+  double cell_m = 0.0;             ///< kAscii: plan cell side (0 = the grid's cell_m)
+  Eigen::Vector2d origin_m{0, 0};  ///< kAscii: world position of the plan's bottom-left corner
+  double wall_height_m = 3.0;
+  bool floor = true;
+  bool ceiling = true;
+  std::string wall_material = "wall";
+  std::string floor_material = "floor";
+  std::string ceiling_material = "ceiling";
+  SourceRef ref;
+};
+
+struct GridSpec {
+  double cell_m = 0.5;      ///< Δ, side of a square cell (spec §1)
+  double altitude_m = 1.5;  ///< h, the UAVs' flight altitude (spec §1)
+  /// Grid footprint; absent = the geometry's x–y bounds, widened to whole cells.
+  std::optional<Eigen::Vector2d> bounds_min_m;
+  std::optional<Eigen::Vector2d> bounds_max_m;
+  SourceRef ref;
+};
+
+/// A position given as a grid cell or in metres.
+struct Placement {
+  std::optional<Eigen::Vector2i> cell;        ///< (column x, row y), row 0 at the bottom
+  std::optional<Eigen::Vector3d> position_m;  ///< z absent in the file = the flight altitude
+  bool z_given = false;
+  SourceRef ref;
+};
+
+struct UavStart {
+  Placement at;
+  double heading_deg = 0.0;  ///< initial heading, counter-clockwise from +x (spec §1)
+};
+
+struct TargetSpec {
+  Placement at;
+  double power_dbm = 10.0;  ///< P_n (spec §3)
+  std::string name;
+};
+
+struct MaterialSpec {
+  std::string name;
+  double reflectivity = 0.3;   ///< diffuse radar reflectivity ρ (spec §4)
+  double wall_loss_db = 10.0;  ///< radio loss per crossing (per-wall attenuation option, spec §3)
+};
+
+struct PointScatterer {
+  Eigen::Vector3d position_m{0, 0, 0};
+  double rcs_m2 = 1.0;
+  SourceRef ref;
+};
+
+/// Target-radio link parameters (spec §3, eqs. 1–3).
+struct RadioParams {
+  double carrier_hz = 2.4e9;
+  double bandwidth_hz = 120e6;
+  double uav_gain_dbi = 5.0;          ///< G_i
+  double target_gain_dbi = 0.0;       ///< G_n [choice]
+  double pathloss_exponent = 2.0;     ///< α_pl
+  double reference_distance_m = 1.0;  ///< d_1
+  double shadowing_los_db = 1.7;
+  double shadowing_nlos_db = 3.0;
+  double nlos_loss_db = 30.0;  ///< L_NLOS
+  double noise_dbm = -90.0;
+  double decode_snr_db = 10.0;
+  double success_distance_m = 2.0;    ///< ζ = noiseless LOS SNR at this distance
+  bool per_wall_attenuation = false;  ///< option: walls crossed × material loss instead of L_NLOS
+};
+
+/// 140 GHz radar parameters (spec §4, App. A).
+struct RadarParams {
+  double carrier_hz = 140e9;
+  int array_rows = 10;
+  int array_cols = 10;
+  double element_spacing_wavelengths = 0.5;
+  double peak_gain_dbi = 26.0;
+  int num_beams = 25;
+  double beam_step_deg = 5.0;  ///< steering −60° … +60°
+  double tx_power_dbm = 5.0;
+  double noise_dbm = -80.0;
+  double bandwidth_hz = 1e9;          ///< W; T_ED = 1/W
+  double frame_s = 50e-9;             ///< T_f (25 ns = the 3.75 m variant)
+  int pulses = 4;                     ///< N_p [choice]
+  double gamma = 0.5;                 ///< scan-vector threshold γ [choice]
+  double detection_margin_db = 10.0;  ///< peak bin must exceed mean noise by this [choice]
+  double fan_step_deg = 0.25;         ///< ray-fan resolution (finer than the beams)
+};
+
+/// Everything a scene file says.
+struct SceneSpec {
+  std::string file;  ///< the scene file's path, for messages
+  std::string name;
+  std::vector<MeshSource> meshes;
+  std::vector<PlanSource> plans;
+  GridSpec grid;
+  double uav_radius_m = 0.2;
+  std::vector<UavStart> uavs;
+  std::vector<TargetSpec> targets;
+  std::vector<MaterialSpec> materials;  ///< always holds "default"
+  std::vector<PointScatterer> scatterers;
+  RadioParams radio;
+  RadarParams radar;
+
+  const MaterialSpec& Material(const std::string& name) const;  ///< falls back to "default"
+};
+
+}  // namespace drnsim::scene

@@ -1,0 +1,27 @@
+include(GoogleTest)
+# drnsim_add_test(NAME SOURCES ... DEPS ...): one GoogleTest binary, tests registered with CTest.
+function(drnsim_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_DEPS} drnsim_test_support GTest::gtest_main GTest::gmock
+                        drnsim_warnings)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TEST_PREFIX "${name}."
+                       PROPERTIES ENVIRONMENT "DRNSIM_SHARED_DIR=${DRNSIM_SHARED_DIR}"
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# The read-only reference material beside the repository (real scenes, spec).
+set(DRNSIM_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "shared/ folder with the original scenes")
+
+add_library(drnsim_test_support INTERFACE)
+target_include_directories(drnsim_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(drnsim_test_support INTERFACE DRNSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           DRNSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+add_subdirectory(core)
+add_subdirectory(scene)
+add_subdirectory(geometry)
+add_subdirectory(physics)
+add_subdirectory(grid)
+add_subdirectory(learning)
+add_subdirectory(cli)

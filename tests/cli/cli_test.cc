@@ -1,0 +1,131 @@
+// End-to-end tests of the drnsim executable: exit codes, messages, JSON output, files.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Result {
+  int exit_code = -1;
+  std::string out;  // stdout and stderr together
+};
+
+Result RunDrnsim(const std::string& args) {
+  std::string cmd = std::string(DRNSIM_EXE) + " " + args + " 2>&1";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+const std::string kScenes = drnsim::test::SourceDir() + "/scenes/";
+
+TEST(Cli, VersionAndHelp) {
+  Result v = RunDrnsim("--version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_THAT(v.out, HasSubstr("drnsim 0."));
+  Result h = RunDrnsim("--help");
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_THAT(h.out, HasSubstr("scene"));
+  EXPECT_EQ(RunDrnsim("").exit_code, 2);
+  EXPECT_EQ(RunDrnsim("no-such-command").exit_code, 2);
+}
+
+TEST(Cli, SceneInfoJsonOfTheDefaultScene) {
+  Result r = RunDrnsim("scene info paper-single --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["grid"]["width"], 20);
+  EXPECT_EQ(j["grid"]["height"], 20);
+  EXPECT_EQ(j["grid"]["cell_m"], 0.5);
+  EXPECT_EQ(j["grid"]["altitude_m"], 1.5);
+  EXPECT_EQ(j["free_cells"], 293);
+  EXPECT_EQ(j["bounds_min_m"], nlohmann::json({0.0, 0.0, 0.0}));
+  EXPECT_EQ(j["bounds_max_m"], nlohmann::json({10.0, 10.0, 3.0}));
+  EXPECT_GT(j["triangles"].get<int>(), 0);
+  EXPECT_EQ(j["uavs"].size(), 4u);
+  EXPECT_EQ(j["targets"][0]["cell"], nlohmann::json({14, 16}));
+}
+
+TEST(Cli, SceneInfoTextNamesTheGrid) {
+  Result r = RunDrnsim("scene info " + kScenes + "paper-single-plan.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("20 x 20 cells"));
+  EXPECT_THAT(r.out, HasSubstr("free cells  293 of 400"));
+}
+
+TEST(Cli, SceneGridWritesRosMapAndPng) {
+  std::string dir = drnsim::test::TempDir();
+  Result r = RunDrnsim("scene grid paper-single --out " + dir + "/gt");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const char* ext : {".pgm", ".yaml", ".png"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/gt" + ext)) << ext;
+  std::ifstream yaml(dir + "/gt.yaml");
+  std::string text((std::istreambuf_iterator<char>(yaml)), {});
+  EXPECT_THAT(text, HasSubstr("resolution: 0.5"));
+  EXPECT_THAT(text, HasSubstr("image: gt.pgm"));
+  // The PGM: 20 × 20, 293 free pixels (254) and 107 occupied (0).
+  std::ifstream pgm(dir + "/gt.pgm", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(pgm)), {});
+  ASSERT_GE(bytes.size(), 400u);
+  std::string px = bytes.substr(bytes.size() - 400);
+  EXPECT_EQ(std::count(px.begin(), px.end(), char(254)), 293);
+  EXPECT_EQ(std::count(px.begin(), px.end(), char(0)), 107);
+}
+
+// Every bad-input case: exit code 2 and one message naming the file, line and key.
+TEST(Cli, BadScenesExitWithCode2AndANamedKey) {
+  std::string dir = drnsim::test::TempDir();
+  std::string base =
+      "geometry:\n  plans:\n    - ascii: |\n        #####\n        #...#\n        #...#\n        "
+      "#####\n";
+  struct Case {
+    std::string name, yaml, expect;
+  } cases[] = {
+      {"unknown", base + "colour: red\n", "unknown.yaml:8: key 'colour': got an unknown key"},
+      {"type", base + "uav:\n  radius_m: big\n", "type.yaml:9: key 'uav.radius_m': got 'big'"},
+      {"mesh", "geometry:\n  meshes:\n    - file: nothere.obj\n",
+       "mesh.yaml:3: key 'geometry.meshes[0].file'"},
+      {"empty", "grid: {cell_m: 0.5}\n", "key 'geometry': got no meshes and no plans"},
+      {"delta", base + "grid:\n  cell_m: 0\n", "delta.yaml:9: key 'grid.cell_m': got 0"},
+      {"wall", base + "uavs:\n  - {cell: [0, 1]}\n",
+       "wall.yaml:9: key 'uavs[0].cell': got cell [0, 1] (a UAV start inside a wall"},
+      {"outside", base + "uavs:\n  - {cell: [7, 1]}\n",
+       "outside.yaml:9: key 'uavs[0].cell': got cell [7, 1] (a UAV start outside the grid)"},
+      {"target", base + "targets:\n  - {position_m: [0.1, 0.1]}\n",
+       "key 'targets[0].position_m': got position [0.100, 0.100] m (a target inside a wall"},
+      {"twice", base + "uavs:\n  - {cell: [1, 1]}\n  - {position_m: [0.75, 0.75]}\n",
+       "twice.yaml:10: key 'uavs[1].position_m': got cell [1, 1], already the start of UAV 0, "
+       "expected one UAV per cell"},
+  };
+  for (const auto& c : cases) {
+    std::string path = dir + "/" + c.name + ".yaml";
+    WriteText(path, c.yaml);
+    Result r = RunDrnsim("scene info " + path);
+    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.out;
+    EXPECT_THAT(r.out, HasSubstr(c.expect)) << c.name;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << c.name << ": one line: " << r.out;
+  }
+  Result missing = RunDrnsim("scene info /no/such/file.yaml");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.out, HasSubstr("/no/such/file.yaml"));
+}
+
+}  // namespace

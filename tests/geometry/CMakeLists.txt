@@ -1,0 +1,3 @@
+drnsim_add_test(geometry_test
+  SOURCES ray_scene_test.cc
+  DEPS drnsim::geometry)

@@ -1,0 +1,7 @@
+drnsim_add_test(grid_test
+  SOURCES
+    box_triangle_test.cc
+    navigation_grid_test.cc
+    traversability_test.cc
+    move_resolution_test.cc
+  DEPS drnsim::grid)

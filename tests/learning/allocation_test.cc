@@ -1,0 +1,111 @@
+// No allocation in the step loop (STYLE.md §4): the Q update, action selection, every DC
+// exchange, UCB select/update and the assignments, counted by a global operator new.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "drnsim/learning/assignment.h"
+#include "drnsim/learning/bandit.h"
+#include "drnsim/learning/cooperation.h"
+#include "drnsim/learning/epsilon.h"
+#include "drnsim/learning/policy.h"
+#include "drnsim/learning/q_learning.h"
+
+// The replacements below pair malloc with free; GCC, seeing the replaced operator new and
+// delete inline, wrongly reports new/free as mismatched.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace drnsim::learning {
+namespace {
+
+long Allocations() { return g_allocations.load(std::memory_order_relaxed); }
+
+TEST(NoAllocation, CounterWorks) {
+  const long before = Allocations();
+  auto* v = new std::vector<int>(100);
+  const long after = Allocations();
+  delete v;
+  EXPECT_GE(after - before, 2);  // the vector object and its buffer
+}
+
+TEST(NoAllocation, StepLoop) {
+  constexpr int kUavs = 3, kTasks = 2, kStates = 50;
+  const QLearningParams qp;
+  const EpsilonSchedule schedule;
+  RandomStream rng(1, {static_cast<uint64_t>(StreamPurpose::kTest)});
+  std::vector<QSharing> sharings;
+  std::vector<TeamQTables> teams;
+  for (CooperationScheme s :
+       {CooperationScheme::kIndependent, CooperationScheme::kCentralized, CooperationScheme::kMaxQ,
+        CooperationScheme::kBestAbs, CooperationScheme::kAvgQ}) {
+    for (ShareScope scope :
+         {ShareScope::kWholeTable, ShareScope::kSenderState, ShareScope::kReceiverState}) {
+      for (BestAbsMode mode : {BestAbsMode::kSigned, BestAbsMode::kLiteral}) {
+        CooperationParams p;
+        p.scheme = s;
+        p.scope = scope;
+        p.best_abs = mode;
+        sharings.emplace_back(p, kUavs, kTasks, kStates);
+        teams.push_back(TeamQTables::For(s, kUavs, kTasks, kStates));
+      }
+    }
+  }
+  const NeighbourMask mask(kUavs);
+  std::vector<RowKey> keys(kUavs);
+  UcbBandit bandit(6);
+  const std::vector<uint8_t> decoded{1, 1, 0}, found{0, 0, 0};
+  const std::vector<double> rssi{-50.0, -40.0, -30.0};
+
+  const long before = Allocations();
+  int sum = 0;
+  for (int step = 1; step <= 150; ++step) {
+    for (size_t k = 0; k < teams.size(); ++k) {
+      TeamQTables& team = teams[k];
+      for (int i = 0; i < kUavs; ++i) {
+        const StateId s = (step * 7 + i * 13) % kStates;
+        const TaskId task = (step + i) % kTasks;
+        const double eps = Epsilon(schedule, 1 + step % 100, step);
+        const int a = EpsilonGreedyAction(team.table(i), task, s, kAllActions, eps, rng);
+        QLearningUpdate(team.table(i), qp, task, s, a, 0.1 * i - 0.05, (s + 1) % kStates);
+        QLearningTerminalUpdate(team.table(i), qp, task, s, (a + 1) % kNumActions, -1.0);
+        sum += GreedyAction(team.table(i), task, s, ActionBit(1) | ActionBit(2), rng);
+        keys[static_cast<size_t>(i)] = {task, s};
+      }
+      sharings[k].AfterStep(step, team, mask, keys);
+    }
+    const int arm = bandit.Select(rng);
+    bandit.Update(arm, 0.01 * step);
+    sum += bandit.Select();
+    sum += AssignRandomTarget(decoded, found, rng) + AssignMaxRssiTarget(rssi, decoded, found);
+  }
+  const long after = Allocations();
+  EXPECT_EQ(after - before, 0);
+  EXPECT_NE(sum, 0);
+}
+
+}  // namespace
+}  // namespace drnsim::learning

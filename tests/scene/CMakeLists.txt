@@ -1,0 +1,3 @@
+drnsim_add_test(scene_test
+  SOURCES scene_file_test.cc mesh_import_test.cc plan_extrude_test.cc
+  DEPS drnsim::scene)

@@ -1,0 +1,184 @@
+// Scene-file parsing: defaults, and every bad-input message names the file, the line, the
+// key, the value and what was expected.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "drnsim/core/error.h"
+#include "drnsim/core/io.h"
+#include "drnsim/scene/scene_file.h"
+#include "test_support.h"
+
+namespace drnsim::scene {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::MatchesRegex;
+
+const char* kPlan = R"(geometry:
+  plans:
+    - ascii: |
+        #####
+        #A.S#
+        #####
+)";
+
+std::string ParseError(const std::string& yaml) {
+  try {
+    SceneSpec s = ParseSceneString(yaml, "bad.yaml", test::SourceDir());
+    BuildGeometry(s);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(SceneFile, DefaultsFollowTheSpec) {
+  SceneSpec s = ParseSceneString(kPlan, "ok.yaml", ".");
+  EXPECT_DOUBLE_EQ(s.grid.cell_m, 0.5);
+  EXPECT_DOUBLE_EQ(s.grid.altitude_m, 1.5);
+  EXPECT_DOUBLE_EQ(s.uav_radius_m, 0.2);
+  EXPECT_DOUBLE_EQ(s.radio.carrier_hz, 2.4e9);
+  EXPECT_DOUBLE_EQ(s.radio.nlos_loss_db, 30.0);
+  EXPECT_DOUBLE_EQ(s.radar.carrier_hz, 140e9);
+  EXPECT_EQ(s.radar.num_beams, 25);
+  EXPECT_EQ(s.radar.pulses, 4);
+  EXPECT_DOUBLE_EQ(s.radar.frame_s, 50e-9);
+  EXPECT_DOUBLE_EQ(s.Material("anything").reflectivity, 0.3);
+  ASSERT_EQ(s.plans.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.plans[0].wall_height_m, 3.0);
+}
+
+TEST(SceneFile, MarksResolveToCellCentres) {
+  SceneSpec s = ParseSceneString(
+      std::string(kPlan) + "uavs:\n  - {mark: A}\ntargets:\n  - {mark: S}\n", "ok.yaml", ".");
+  ASSERT_EQ(s.uavs.size(), 1u);
+  // Plan of 3 rows: 'A' is at column 1 of the middle row (y = 1) → centre (0.75, 0.75).
+  EXPECT_DOUBLE_EQ(s.uavs[0].at.position_m->x(), 0.75);
+  EXPECT_DOUBLE_EQ(s.uavs[0].at.position_m->y(), 0.75);
+  EXPECT_DOUBLE_EQ(s.targets[0].at.position_m->x(), 1.75);
+  EXPECT_EQ(s.targets[0].name, "target0");
+}
+
+TEST(SceneFile, UnknownTopLevelKey) {
+  std::string msg = ParseError(std::string(kPlan) + "gird:\n  cell_m: 0.5\n");
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:7:"));
+  EXPECT_THAT(msg, HasSubstr("key 'gird'"));
+  EXPECT_THAT(msg, HasSubstr("unknown key"));
+  EXPECT_THAT(msg, HasSubstr("grid"));  // the expected keys are listed
+}
+
+TEST(SceneFile, UnknownNestedKey) {
+  std::string msg = ParseError(std::string(kPlan) + "radar:\n  pulsess: 4\n");
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:8:"));
+  EXPECT_THAT(msg, HasSubstr("key 'radar.pulsess'"));
+  EXPECT_THAT(msg, HasSubstr("pulses"));
+}
+
+TEST(SceneFile, WrongType) {
+  std::string msg = ParseError(std::string(kPlan) + "grid:\n  cell_m: half\n");
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:8:"));
+  EXPECT_THAT(msg, HasSubstr("key 'grid.cell_m'"));
+  EXPECT_THAT(msg, HasSubstr("got 'half'"));
+  EXPECT_THAT(msg, HasSubstr("expected a finite number"));
+}
+
+TEST(SceneFile, NonPositiveCellSize) {
+  for (const char* v : {"0", "-0.5"}) {
+    std::string msg = ParseError(std::string(kPlan) + "grid:\n  cell_m: " + v + "\n");
+    EXPECT_THAT(msg, HasSubstr("key 'grid.cell_m'")) << v;
+    EXPECT_THAT(msg, HasSubstr(std::string("got ") + (v[0] == '0' ? "0" : "-0.5"))) << msg;
+    EXPECT_THAT(msg, HasSubstr("expected a positive cell size in metres"));
+  }
+}
+
+TEST(SceneFile, MissingMesh) {
+  std::string msg = ParseError("geometry:\n  meshes:\n    - file: no/such/mesh.dae\n");
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:3:"));
+  EXPECT_THAT(msg, HasSubstr("key 'geometry.meshes[0].file'"));
+  EXPECT_THAT(msg, HasSubstr("no/such/mesh.dae' (no such file)"));
+  EXPECT_THAT(msg, HasSubstr("expected a mesh file"));
+}
+
+TEST(SceneFile, UnreadableMesh) {
+  std::string dir = test::TempDir();
+  WriteFileAtomic(dir + "/garbage.dae", "this is not COLLADA");
+  std::string msg = ParseError("geometry:\n  meshes:\n    - file: " + dir + "/garbage.dae\n");
+  EXPECT_THAT(msg, HasSubstr("key 'geometry.meshes[0].file'"));
+  EXPECT_THAT(msg, HasSubstr("assimp cannot read"));
+}
+
+TEST(SceneFile, EmptyGeometry) {
+  std::string msg = ParseError("grid:\n  cell_m: 0.5\n");
+  EXPECT_THAT(msg, HasSubstr("key 'geometry'"));
+  EXPECT_THAT(msg, HasSubstr("no meshes and no plans"));
+  std::string dir = test::TempDir();
+  WriteFileAtomic(dir + "/empty.obj", "# nothing\nv 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+  msg = ParseError("geometry:\n  meshes:\n    - file: " + dir + "/empty.obj\n");
+  EXPECT_THAT(msg, HasSubstr("key 'geometry.meshes[0].file'"));
+  EXPECT_THAT(msg, ::testing::AnyOf(HasSubstr("no non-degenerate triangles"),
+                                    HasSubstr("assimp cannot read")));
+}
+
+TEST(SceneFile, BadUpAxisAndBounds) {
+  std::string msg = ParseError("geometry:\n  meshes:\n    - {file: x.obj, up_axis: w}\n");
+  EXPECT_THAT(msg, HasSubstr("key 'geometry.meshes[0].up_axis'"));
+  EXPECT_THAT(msg, HasSubstr("got 'w'"));
+  EXPECT_THAT(msg, HasSubstr("one of: auto, y, z"));
+  msg = ParseError(std::string(kPlan) + "grid:\n  bounds_min_m: [0, 0]\n  bounds_max_m: [5, -1]\n");
+  EXPECT_THAT(msg, HasSubstr("key 'grid.bounds_max_m'"));
+  msg =
+      ParseError(std::string(kPlan) + "grid:\n  bounds_min_m: [0, 0, 0]\n  bounds_max_m: [5, 1]\n");
+  EXPECT_THAT(msg, HasSubstr("key 'grid.bounds_min_m'"));
+  EXPECT_THAT(msg, HasSubstr("a list of 3 items, expected a list of 2 numbers"));
+}
+
+TEST(SceneFile, PlacementNeedsExactlyOneForm) {
+  std::string msg = ParseError(std::string(kPlan) + "uavs:\n  - {cell: [1, 1], mark: A}\n");
+  EXPECT_THAT(msg, HasSubstr("key 'uavs[0]'"));
+  EXPECT_THAT(msg, HasSubstr("exactly one of"));
+  msg = ParseError(std::string(kPlan) + "uavs:\n  - {cell: [1.5, 1]}\n");
+  EXPECT_THAT(msg, HasSubstr("key 'uavs[0].cell'"));
+  EXPECT_THAT(msg, HasSubstr("integer cell coordinates"));
+  msg = ParseError(std::string(kPlan) + "targets:\n  - {mark: Q}\n");
+  EXPECT_THAT(msg, HasSubstr("key 'targets[0].mark'"));
+  EXPECT_THAT(msg, HasSubstr("got 'Q'"));
+}
+
+TEST(SceneFile, InvalidYamlAndMissingFile) {
+  std::string msg = ParseError("grid: [unclosed\n");
+  EXPECT_THAT(msg, HasSubstr("bad.yaml"));
+  EXPECT_THAT(msg, HasSubstr("invalid YAML"));
+  try {
+    ParseSceneFile("/no/such/scene.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/no/such/scene.yaml"));
+  }
+}
+
+TEST(SceneFile, MaterialsAndScatterers) {
+  SceneSpec s = ParseSceneString(std::string(kPlan) +
+                                     "materials:\n  glass: {reflectivity: 0.1}\n"
+                                     "scatterers:\n  - {position_m: [1, 2, 1.5], rcs_m2: 0.5}\n",
+                                 "ok.yaml", ".");
+  EXPECT_DOUBLE_EQ(s.Material("glass").reflectivity, 0.1);
+  EXPECT_DOUBLE_EQ(s.Material("glass").wall_loss_db, 10.0);
+  ASSERT_EQ(s.scatterers.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.scatterers[0].rcs_m2, 0.5);
+  std::string msg = ParseError(std::string(kPlan) + "materials:\n  glass: {reflectivity: 2}\n");
+  EXPECT_THAT(msg, HasSubstr("key 'materials.glass.reflectivity'"));
+  EXPECT_THAT(msg, HasSubstr("got 2, expected a number in [0, 1]"));
+}
+
+TEST(SceneFile, BuiltInNamesResolve) {
+  EXPECT_THAT(ResolveScenePath("paper-single"), HasSubstr("scenes/paper-single.yaml"));
+  try {
+    ResolveScenePath("no-such-scene");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("paper-single"));
+  }
+}
+
+}  // namespace
+}  // namespace drnsim::scene

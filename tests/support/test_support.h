@@ -1,0 +1,43 @@
+// Shared test helpers: paths to the repository and to the original scenes, a relative
+// tolerance matcher, a temporary folder.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace drnsim::test {
+
+inline std::string SourceDir() { return DRNSIM_SOURCE_DIR; }
+inline std::string BinaryDir() { return DRNSIM_BINARY_DIR; }
+/// The original, unmodified scenes (../shared/scenes), read-only.
+inline std::string SharedScenesDir() {
+  const char* env = std::getenv("DRNSIM_SHARED_DIR");
+  std::string base = env && *env ? env : SourceDir() + "/../shared";
+  return base + "/scenes";
+}
+
+/// A fresh empty folder under the build tree, unique per test.
+inline std::string TempDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::filesystem::path p = std::filesystem::path(BinaryDir()) / "test_tmp" /
+                            (std::string(info->test_suite_name()) + "." + info->name());
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p.string();
+}
+
+/// |a − b| ≤ rel · max(|a|, |b|) (+ abs_floor).
+inline ::testing::AssertionResult NearRel(double a, double b, double rel, double abs_floor = 0) {
+  double tol = rel * std::max(std::abs(a), std::abs(b)) + abs_floor;
+  if (std::abs(a - b) <= tol) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << a << " vs " << b << " differ by " << std::abs(a - b) << " > " << tol;
+}
+
+}  // namespace drnsim::test
+
+#define EXPECT_NEAR_REL(a, b, rel) EXPECT_TRUE(::drnsim::test::NearRel((a), (b), (rel)))
