@@ -1,7 +1,8 @@
 # cli: the drnsim executable — subcommands over the library modules.
-add_library(drnsim_cli_lib scene_commands.cc)
+add_library(drnsim_cli_lib scene_commands.cc run_command.cc)
 target_include_directories(drnsim_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(drnsim_cli_lib PUBLIC drnsim::grid CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(drnsim_cli_lib PUBLIC drnsim::experiment CLI11::CLI11 nlohmann_json::nlohmann_json
                       PRIVATE drnsim_warnings)
 add_executable(drnsim main.cc)
 target_link_libraries(drnsim PRIVATE drnsim_cli_lib drnsim_warnings)
+set_target_properties(drnsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

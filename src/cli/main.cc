@@ -6,6 +6,7 @@
 
 #include "drnsim/core/error.h"
 #include "drnsim/core/version.h"
+#include "run_command.h"
 #include "scene_commands.h"
 
 int main(int argc, char** argv) {
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
       "targets while mapping indoor scenes with a 140 GHz radar"};
   app.set_version_flag("--version", std::string("drnsim ") + drnsim::Version());
   app.require_subcommand(1);
+  drnsim::cli::AddRunCommand(app);
   drnsim::cli::AddSceneCommands(app);
   try {
     app.parse(argc, argv);

@@ -11,13 +11,19 @@ int ResolvedMoves::num_refused() const {
 }
 
 ResolvedMoves ResolveMoves(std::span<const CellId> current, std::span<const CellId> desired) {
+  ResolvedMoves out;
+  ResolveMoves(current, desired, out);
+  return out;
+}
+
+void ResolveMoves(std::span<const CellId> current, std::span<const CellId> desired,
+                  ResolvedMoves& out) {
   const size_t m = current.size();
   DRNSIM_DEMAND(desired.size() == m);
   for (size_t i = 0; i < m; ++i) {
     DRNSIM_DEMAND(current[i] >= 0 && desired[i] >= 0);
     for (size_t j = 0; j < i; ++j) DRNSIM_DEMAND(current[i] != current[j]);
   }
-  ResolvedMoves out;
   out.cells.assign(current.begin(), current.end());
   out.outcomes.assign(m, MoveOutcome::kStayed);
   auto held_by_other = [&](size_t i, CellId cell) {
@@ -47,7 +53,6 @@ ResolvedMoves ResolveMoves(std::span<const CellId> current, std::span<const Cell
       DRNSIM_DEMAND(out.cells[i] != out.cells[j]);
       DRNSIM_DEMAND(!(out.cells[i] == current[j] && out.cells[j] == current[i]));
     }
-  return out;
 }
 
 }  // namespace drnsim::grid

@@ -3,12 +3,15 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <signal.h>
+#include <unistd.h>
 #include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "test_support.h"
 
@@ -126,6 +129,103 @@ TEST(Cli, BadScenesExitWithCode2AndANamedKey) {
   Result missing = RunDrnsim("scene info /no/such/file.yaml");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.out, HasSubstr("/no/such/file.yaml"));
+}
+
+const char* kRoomScene = R"(name: room
+geometry:
+  plans:
+    - ascii: |
+        ##########
+        #A......S#
+        #........#
+        #B.......#
+        ##########
+uavs:
+  - {mark: A}
+  - {mark: B}
+targets:
+  - {mark: S}
+)";
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+TEST(Cli, RunWritesEveryOutput) {
+  std::string dir = drnsim::test::TempDir();
+  WriteText(dir + "/room.yaml", kRoomScene);
+  Result r = RunDrnsim("run " + dir + "/room.yaml --mc 3 --set episodes=5 --set steps=20 --out " +
+                       dir + "/out --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("SR cumulative"));
+  for (const char* f :
+       {"config.yaml", "sr.csv", "is.csv", "summary.json", "trajectories.csv", "q_shared.npy",
+        "belief_uav0.pgm", "belief_uav0.yaml", "belief_uav1.png", "belief_team.png",
+        "ground_truth.pgm", "octomap_team.bt", "octomap_uav1.bt", "runs/run_00002.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/out/" + f)) << f;
+  auto j = nlohmann::json::parse(Slurp(dir + "/out/summary.json"));
+  ASSERT_EQ(j["sr_by_episode"].size(), 5u);
+  for (double v : j["sr_by_episode"]) {
+    EXPECT_GE(v, 0.0);
+    EXPECT_LE(v, 1.0);
+  }
+  EXPECT_GT(j["uav_steps_per_s"].get<double>(), 0);
+  EXPECT_EQ(j["uav_steps"], 3 * 5 * 20 * 2);
+  // sr.csv: a header and one row per episode.
+  std::string csv = Slurp(dir + "/out/sr.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
+}
+
+TEST(Cli, RunRejectsBadConfigValuesWithCode2) {
+  Result r = RunDrnsim("run --set cooperation=tcp --quiet --out /tmp/never");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.out, HasSubstr("cooperation"));
+  EXPECT_THAT(r.out, HasSubstr("dc_bestabs"));
+  r = RunDrnsim("run --set episodes=0 --quiet --out /tmp/never");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.out, HasSubstr("key 'episodes': got 0"));
+}
+
+// Kill a run midway (SIGKILL: no chance to clean up), resume it, and compare with an
+// uninterrupted run: every result file is identical.
+TEST(Cli, KilledRunResumesToTheSameResult) {
+  std::string dir = drnsim::test::TempDir();
+  WriteText(dir + "/room.yaml", kRoomScene);
+  const std::string common =
+      dir + "/room.yaml --mc 8 --set episodes=12 --set steps=40 --threads 1 --quiet";
+  Result full = RunDrnsim("run " + common + " --out " + dir + "/full");
+  ASSERT_EQ(full.exit_code, 0) << full.out;
+
+  pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::string out = dir + "/part";
+    execl(DRNSIM_EXE, DRNSIM_EXE, "run", (dir + "/room.yaml").c_str(), "--mc", "8", "--set",
+          "episodes=12", "--set", "steps=40", "--threads", "1", "--quiet", "--out", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait for the second run record, then kill the process mid-sweep.
+  for (int i = 0; i < 2000 && !std::filesystem::exists(dir + "/part/runs/run_00001.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  int records = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir + "/part/runs"))
+    records += e.path().extension() == ".json";
+  EXPECT_LT(records, 8) << "the run finished before it was killed; the test proves nothing";
+
+  Result resumed = RunDrnsim("run --resume " + dir + "/part --quiet");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
+  for (const char* f : {"sr.csv", "is.csv", "trajectories.csv", "q_shared.npy", "belief_team.pgm"})
+    EXPECT_EQ(Slurp(dir + "/full/" + f), Slurp(dir + "/part/" + f)) << f;
+  auto a = nlohmann::json::parse(Slurp(dir + "/full/summary.json"));
+  auto b = nlohmann::json::parse(Slurp(dir + "/part/summary.json"));
+  EXPECT_EQ(a["sr_by_episode"], b["sr_by_episode"]);
+  EXPECT_EQ(a["mean_khat"], b["mean_khat"]);
+  EXPECT_GT(b["runs_resumed"].get<int>(), 0);
 }
 
 }  // namespace

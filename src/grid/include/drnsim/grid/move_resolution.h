@@ -48,5 +48,8 @@ struct ResolvedMoves {
 /// Resolves one step. `current[i]` is UAV i's cell (valid, pairwise distinct), `desired[i]` the
 /// cell it wants to end on (valid; `current[i]` to stay). O(M²), meant for a handful of UAVs.
 ResolvedMoves ResolveMoves(std::span<const CellId> current, std::span<const CellId> desired);
+/// The same into `out`, reusing its storage (no allocation once sized: the mission's step loop).
+void ResolveMoves(std::span<const CellId> current, std::span<const CellId> desired,
+                  ResolvedMoves& out);
 
 }  // namespace drnsim::grid

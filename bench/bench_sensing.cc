@@ -1,0 +1,156 @@
+// Radar benchmarks (docs/performance.md, "Sensing (radar)"): traced scans of the full ray fan
+// beside the bare Embree rate of the very same rays (RayScene::ClosestHits alone), cached
+// noisy scans, the noise draw alone, and the cache build.
+//
+// Scene: scenes/willowgarage.yaml when it exists, else paper-single. Cached scans always use
+// paper-single (a willowgarage cache is ≈ 8 k cells × 4 headings × 10 KB).
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "drnsim/core/random.h"
+#include "drnsim/grid/grid_model.h"
+#include "drnsim/sensing/radar.h"
+#include "drnsim/sensing/radar_cache.h"
+#include "drnsim/sensing/radar_noise.h"
+
+namespace {
+
+using namespace drnsim;
+using namespace drnsim::sensing;
+
+const std::string kWillowgarage = std::string(DRNSIM_SOURCE_DIR) + "/scenes/willowgarage.yaml";
+
+struct TracedSetup {
+  std::shared_ptr<const grid::GridModel> model;
+  std::unique_ptr<RadarModel> radar;
+  std::vector<Eigen::Vector3d> poses;  // up to 64 free-cell centres spread over the grid
+};
+
+const TracedSetup& Traced() {
+  static const TracedSetup s = [] {
+    TracedSetup t;
+    t.model = grid::GridModel::Load(std::filesystem::exists(kWillowgarage) ? kWillowgarage
+                                                                           : "paper-single");
+    t.radar = std::make_unique<RadarModel>(RadarModel::ForGrid(*t.model));
+    const auto& free = t.model->grid().free_cells();
+    const size_t step = std::max<size_t>(1, free.size() / 64);
+    for (size_t i = 0; i < free.size() && t.poses.size() < 64; i += step)
+      t.poses.push_back(t.model->grid().Centre_m(free[i]));
+    return t;
+  }();
+  return s;
+}
+
+struct CachedSetup {
+  std::shared_ptr<const grid::GridModel> model;
+  std::unique_ptr<RadarModel> radar;
+  std::unique_ptr<RadarCache> cache;
+};
+
+const CachedSetup& Cached() {
+  static const CachedSetup s = [] {
+    CachedSetup c;
+    c.model = grid::GridModel::Load("paper-single");
+    c.radar = std::make_unique<RadarModel>(RadarModel::ForGrid(*c.model));
+    c.cache = std::make_unique<RadarCache>(RadarCache::Build(*c.radar, c.model->grid()));
+    return c;
+  }();
+  return s;
+}
+
+// A traced scan (fill the fan, ClosestHits, deposit into the 25 × 50 matrix), cycling over
+// poses and the four headings.
+void BM_RadarTracedScan(benchmark::State& state) {
+  const TracedSetup& t = Traced();
+  RadarScratch scratch;
+  std::vector<double> out(t.radar->matrix_size());
+  size_t i = 0;
+  for (auto _ : state) {
+    t.radar->Scan(t.poses[i % t.poses.size()], 90.0 * (i % 4), scratch, out);
+    benchmark::DoNotOptimize(out.data());
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations() * t.radar->fan().num_rays());
+  state.SetLabel(t.model->spec().name + ", items = rays");
+}
+BENCHMARK(BM_RadarTracedScan)->Unit(benchmark::kMillisecond);
+
+// The same rays as BM_RadarTracedScan (pre-built for every pose and heading), through
+// RayScene::ClosestHits alone: the bare Embree rate the tracer is compared with.
+void BM_RadarBareRays(benchmark::State& state) {
+  const TracedSetup& t = Traced();
+  const size_t n_sets = t.poses.size() * 4;
+  std::vector<std::vector<geometry::Ray>> sets(n_sets);
+  RadarScratch scratch;
+  std::vector<double> out(t.radar->matrix_size());
+  for (size_t k = 0; k < n_sets; ++k) {
+    t.radar->Scan(t.poses[k % t.poses.size()], 90.0 * (k % 4), scratch, out);
+    sets[k] = scratch.rays;
+  }
+  std::vector<geometry::Hit> hits(sets[0].size());
+  size_t i = 0;
+  for (auto _ : state) {
+    t.model->rays().ClosestHits(sets[i % n_sets], hits);
+    benchmark::DoNotOptimize(hits.data());
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(hits.size()));
+  state.SetLabel(t.model->spec().name + ", items = rays");
+}
+BENCHMARK(BM_RadarBareRays)->Unit(benchmark::kMillisecond);
+
+// A cached noisy scan: the cached noiseless matrix + the exact noise draw of every bin.
+void BM_RadarCachedNoisyScan(benchmark::State& state) {
+  const CachedSetup& c = Cached();
+  const auto& free = c.model->grid().free_cells();
+  RadarScratch scratch;
+  std::vector<double> out(c.cache->matrix_size());
+  RandomStream rng(1, {0, 0, static_cast<uint64_t>(StreamPurpose::kRadarNoise)});
+  size_t i = 0;
+  for (auto _ : state) {
+    c.cache->NoisyScan(free[i % free.size()], 90.0 * (i % 4), rng, scratch, out);
+    benchmark::DoNotOptimize(out.data());
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel("paper-single, items = scans");
+}
+BENCHMARK(BM_RadarCachedNoisyScan)->Unit(benchmark::kMicrosecond);
+
+// The noise draw alone on a noise-only matrix and on a cached scene matrix.
+void BM_AddRadarNoise(benchmark::State& state) {
+  const CachedSetup& c = Cached();
+  const auto clean = state.range(0) ? c.cache->Noiseless(c.model->grid().free_cells()[100], 0)
+                                    : std::span<const double>();
+  std::vector<double> zero(c.cache->matrix_size(), 0.0), out(zero.size());
+  const std::span<const double> in = state.range(0) ? clean : std::span<const double>(zero);
+  RandomStream rng(2, {0, 0, static_cast<uint64_t>(StreamPurpose::kRadarNoise)});
+  for (auto _ : state) {
+    AddRadarNoise(c.radar->params(), in, rng, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(out.size()));
+  state.SetLabel(state.range(0) ? "scene matrix, items = bins" : "noise only, items = bins");
+}
+BENCHMARK(BM_AddRadarNoise)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// Building paper-single's cache (free cells × 4 headings) on one thread.
+void BM_RadarCacheBuild1Thread(benchmark::State& state) {
+  const CachedSetup& c = Cached();
+  for (auto _ : state) {
+    RadarCache cache = RadarCache::Build(*c.radar, c.model->grid(), 1);
+    benchmark::DoNotOptimize(cache.memory_bytes());
+  }
+  state.SetItemsProcessed(state.iterations() *
+                          static_cast<int64_t>(c.model->grid().free_cells().size() * 4));
+  state.SetLabel("paper-single, items = scans");
+}
+BENCHMARK(BM_RadarCacheBuild1Thread)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+
+BENCHMARK_MAIN();

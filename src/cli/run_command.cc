@@ -1,0 +1,106 @@
+#include "run_command.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+
+#include "drnsim/core/error.h"
+#include "drnsim/experiment/monte_carlo.h"
+#include "drnsim/experiment/result_files.h"
+#include "drnsim/scene/scene_file.h"
+
+namespace drnsim::cli {
+namespace fs = std::filesystem;
+
+namespace {
+struct RunArgs {
+  std::string scene;
+  std::string config;
+  std::vector<std::string> sets;
+  std::string out;
+  std::string resume;
+  int64_t seed = -1;
+  int mc = 0;
+  int threads = 0;
+  bool quiet = false;
+};
+
+std::string DefaultOutDir(const std::string& scene) {
+  std::time_t t = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&t));
+  std::string base = fs::path(scene).stem().string();
+  std::string dir = fmt::format("out/run-{}-{}", base, stamp);
+  for (int i = 2; fs::exists(dir); ++i) dir = fmt::format("out/run-{}-{}-{}", base, stamp, i);
+  return dir;
+}
+}  // namespace
+
+void AddRunCommand(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Run a Monte Carlo mission (default: paper-single, M = 2, CC, eta = 1, xi = 0.3, "
+      "N_MC = 50) and print its success-rate table");
+  run->add_option("SCENE", args->scene, "scene file or built-in name (default: paper-single)");
+  run->add_option("--config", args->config, "mission config YAML (docs/config.md)");
+  run->add_option("--set", args->sets, "override a config key: key=value (repeatable)");
+  run->add_option("--out", args->out, "result directory (default: out/run-SCENE-TIME)");
+  run->add_option("--resume", args->resume,
+                  "continue the run stored in this directory (its config.yaml)");
+  run->add_option("--seed", args->seed, "random seed (config key seed)");
+  run->add_option("--mc", args->mc, "Monte Carlo runs (config key mc_runs)");
+  run->add_option("--threads", args->threads, "worker threads (default: all cores)");
+  run->add_flag("--quiet", args->quiet, "no progress output");
+  run->callback([args] {
+    std::string config_path = args->config;
+    std::vector<std::string> sets = args->sets;
+    std::string out = args->out;
+    const bool resume = !args->resume.empty();
+    if (resume) {
+      if (!config_path.empty() || !out.empty())
+        ThrowInputError("--resume", 0, "", "--resume with --config or --out",
+                        "--resume DIR alone (the directory's config.yaml is used)");
+      out = args->resume;
+      config_path = (fs::path(out) / "config.yaml").string();
+      if (!fs::exists(config_path))
+        ThrowInputError(config_path, 0, "--resume", "a directory without config.yaml",
+                        "a directory written by drnsim run");
+    }
+    if (args->seed >= 0) sets.push_back(fmt::format("seed={}", args->seed));
+    if (args->mc > 0) sets.push_back(fmt::format("mc_runs={}", args->mc));
+    mission::MissionConfig config = mission::LoadMissionConfig(config_path, sets);
+    if (args->threads > 0) config.threads = args->threads;
+    std::string scene = !args->scene.empty()    ? args->scene
+                        : !config.scene.empty() ? config.scene
+                                                : std::string(scene::kDefaultSceneName);
+    if (out.empty()) out = DefaultOutDir(scene);
+
+    auto model = grid::GridModel::Load(scene);
+    if (!args->quiet)
+      fmt::print(stderr,
+                 "drnsim run: scene {}, M = {}, {}, eta = {}, xi = {}/{}, N_MC = {}, "
+                 "N_ep = {}, K = {}, radar {} m noise {}\n",
+                 model->spec().name, config.uavs, learning::ToString(config.cooperation.scheme),
+                 config.reward.eta, config.reward.xi1, config.reward.xi2, config.mc_runs,
+                 config.episodes, config.steps, config.radar_range_m,
+                 config.radar_noise ? "on" : "off");
+    auto world = mission::BuildMissionWorld(model, config);
+    experiment::MonteCarloOptions opt;
+    opt.out_dir = out;
+    opt.resume = resume;
+    opt.threads = config.threads;
+    opt.progress = !args->quiet;
+    opt.scene_name = scene;
+    auto mc = experiment::RunMonteCarlo(*world, config, opt);
+    experiment::WriteMonteCarloOutputs(out, *world, config, mc, scene);
+    fmt::print("{}", experiment::SrTable(mc, config));
+    fmt::print("mean k_hat {:.2f}; {} UAV-steps in {:.2f} s ({:.0f} UAV-steps/s); results in {}\n",
+               mc.sr.mean_khat, mc.uav_steps, mc.wall_s,
+               mc.wall_s > 0 ? double(mc.uav_steps) / mc.wall_s : 0.0, out);
+  });
+}
+
+}  // namespace drnsim::cli

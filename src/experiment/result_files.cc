@@ -1,0 +1,200 @@
+#include "drnsim/experiment/result_files.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "drnsim/core/error.h"
+#include "drnsim/core/io.h"
+#include "drnsim/core/version.h"
+#include "drnsim/grid/map_export.h"
+#include "drnsim/mapping/octo_map.h"
+
+namespace drnsim::experiment {
+namespace fs = std::filesystem;
+
+std::string NpyFloat64(const std::vector<double>& data, const std::vector<size_t>& shape) {
+  size_t count = 1;
+  std::string dims;
+  for (size_t d : shape) {
+    count *= d;
+    dims += fmt::format("{}, ", d);
+  }
+  DRNSIM_DEMAND(count == data.size());
+  if (shape.size() > 1) dims.resize(dims.size() - 1);  // "(a, b)" but "(a,)" for 1-D
+  std::string header =
+      fmt::format("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}), }}", dims);
+  // Magic (6) + version (2) + length (2) + header + '\n', padded to a multiple of 64.
+  size_t total = 10 + header.size() + 1;
+  header.append((64 - total % 64) % 64, ' ');
+  header += '\n';
+  std::string out("\x93NUMPY\x01\x00", 8);
+  uint16_t len = static_cast<uint16_t>(header.size());
+  out += static_cast<char>(len & 0xff);
+  out += static_cast<char>(len >> 8);
+  out += header;
+  size_t off = out.size();
+  out.resize(off + data.size() * sizeof(double));
+  std::memcpy(out.data() + off, data.data(), data.size() * sizeof(double));
+  return out;
+}
+
+void WriteRunArtifacts(const std::string& dir, const mission::MissionWorld& world,
+                       const mission::MissionConfig& config, const mission::RunArtifacts& a) {
+  const auto& g = world.grid();
+  const int M = static_cast<int>(a.trajectories.size());
+  // Trajectories of the last episode (run 0).
+  std::string csv = "uav,step,cell_x,cell_y,x_m,y_m,reward\n";
+  for (int i = 0; i < M; ++i) {
+    const auto& tr = a.trajectories[static_cast<size_t>(i)];
+    for (size_t k = 0; k < tr.size(); ++k) {
+      Eigen::Vector2i c = g.Coords(tr[k]);
+      Eigen::Vector3d p = g.Centre_m(tr[k]);
+      double r = k == 0 ? 0.0 : a.rewards[static_cast<size_t>(i)][k - 1];
+      csv += fmt::format("{},{},{},{},{:.4f},{:.4f},{:.9g}\n", i, k, c.x(), c.y(), p.x(), p.y(), r);
+    }
+  }
+  WriteFileAtomic((fs::path(dir) / "trajectories.csv").string(), csv);
+
+  // Final Q-tables: (tasks, height, width, actions) so that q[0, y, x, a] is cell (x, y).
+  for (int t = 0; t < a.q.num_tables(); ++t) {
+    const auto& table = a.q.table(a.q.shared() ? 0 : t);
+    std::vector<double> v(table.values().begin(), table.values().end());
+    std::string name = a.q.shared() ? "q_shared.npy" : fmt::format("q_uav{}.npy", t);
+    WriteFileAtomic(
+        (fs::path(dir) / name).string(),
+        NpyFloat64(v, {static_cast<size_t>(table.num_tasks()), static_cast<size_t>(g.height()),
+                       static_cast<size_t>(g.width()), 4}));
+  }
+
+  // Beliefs at the end of the last episode, the fused team map and the ground truth.
+  std::vector<grid::MapMarker> markers;
+  for (int i = 0; i < M; ++i)
+    markers.push_back({a.trajectories[static_cast<size_t>(i)].back(), 40, 90, 230});
+  for (const auto& t : world.model->targets()) markers.push_back({t.cell, 220, 40, 40});
+  for (int i = 0; i < M; ++i) {
+    std::string prefix = (fs::path(dir) / fmt::format("belief_uav{}", i)).string();
+    grid::WriteRosMap(prefix, g, a.belief_probability[static_cast<size_t>(i)]);
+    grid::WriteMapPng(prefix + ".png", g, a.belief_probability[static_cast<size_t>(i)], markers);
+  }
+  std::string team = (fs::path(dir) / "belief_team").string();
+  grid::WriteRosMap(team, g, a.team_probability);
+  grid::WriteMapPng(team + ".png", g, a.team_probability, markers);
+  std::vector<double> gt = grid::GroundTruthProbability(g);
+  std::string gtp = (fs::path(dir) / "ground_truth").string();
+  grid::WriteRosMap(gtp, g, gt);
+  grid::WriteMapPng(gtp + ".png", g, gt, markers);
+
+  // OctoMap of the last episode's scans, per UAV and for the team.
+  mapping::OctoMapper octo(g, world.radar, world.mapping, M);
+  sensing::ScanVector scan;
+  for (int i = 0; i < M; ++i)
+    for (const auto& s : a.scans[static_cast<size_t>(i)]) {
+      scan.range_m = s.range_m;
+      octo.Insert(i, mapping::PoseAtCell(g, s.cell, s.heading), scan);
+    }
+  for (int i = 0; i < M; ++i)
+    octo.WriteUavBt(i, (fs::path(dir) / fmt::format("octomap_uav{}.bt", i)).string());
+  octo.WriteTeamBt((fs::path(dir) / "octomap_team.bt").string());
+  (void)config;
+}
+
+void WriteMonteCarloOutputs(const std::string& dir, const mission::MissionWorld& world,
+                            const mission::MissionConfig& config, const MonteCarloResult& mc,
+                            const std::string& scene_name) {
+  const auto& sr = mc.sr;
+  std::string csv =
+      "episode,sr_cumulative,sr_cumulative_lo,sr_cumulative_hi,sr_per_episode,"
+      "sr_per_episode_lo,sr_per_episode_hi,success_fraction\n";
+  for (size_t e = 0; e < sr.cumulative.size(); ++e)
+    csv += fmt::format("{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", e + 1,
+                       sr.cumulative[e].mean, sr.cumulative[e].lo, sr.cumulative[e].hi,
+                       sr.per_episode[e].mean, sr.per_episode[e].lo, sr.per_episode[e].hi,
+                       sr.success_fraction[e]);
+  WriteFileAtomic((fs::path(dir) / "sr.csv").string(), csv);
+
+  // IS per step of the recorded episodes, mean and 95 % CI over runs.
+  std::string is =
+      "episode,step,is_mean_uav,is_mean_uav_lo,is_mean_uav_hi,is_team,is_team_lo,"
+      "is_team_hi\n";
+  if (!mc.runs.empty()) {
+    const auto& eps = mc.runs[0].is_episodes;
+    const size_t K = static_cast<size_t>(config.steps);
+    std::vector<double> a(mc.runs.size()), b(mc.runs.size());
+    for (size_t ei = 0; ei < eps.size(); ++ei)
+      for (size_t k = 0; k < K; ++k) {
+        for (size_t r = 0; r < mc.runs.size(); ++r) {
+          a[r] = mc.runs[r].is_mean_uav[ei * K + k];
+          b[r] = mc.runs[r].is_team[ei * K + k];
+        }
+        auto ma = mission::MeanWithCi(a, false), mb = mission::MeanWithCi(b, false);
+        is += fmt::format("{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", eps[ei], k + 1,
+                          ma.mean, ma.lo, ma.hi, mb.mean, mb.lo, mb.hi);
+      }
+  }
+  WriteFileAtomic((fs::path(dir) / "is.csv").string(), is);
+
+  nlohmann::json j;
+  j["drnsim_version"] = Version();
+  j["scene"] = scene_name;
+  j["mc_runs"] = config.mc_runs;
+  j["episodes"] = config.episodes;
+  j["steps"] = config.steps;
+  j["uavs"] = config.uavs;
+  j["seed"] = config.seed;
+  j["cooperation"] = std::string(learning::ToString(config.cooperation.scheme));
+  std::vector<double> cum, per, lo, hi;
+  for (const auto& c : sr.cumulative) {
+    cum.push_back(c.mean);
+    lo.push_back(c.lo);
+    hi.push_back(c.hi);
+  }
+  for (const auto& c : sr.per_episode) per.push_back(c.mean);
+  j["sr_by_episode"] = cum;  // the default reading (spec §7)
+  j["sr_by_episode_lo"] = lo;
+  j["sr_by_episode_hi"] = hi;
+  j["sr_per_episode_by_episode"] = per;
+  j["success_fraction_by_episode"] = sr.success_fraction;
+  j["mean_khat"] =
+      std::isnan(sr.mean_khat) ? nlohmann::json(nullptr) : nlohmann::json(sr.mean_khat);
+  int64_t hits = 0, refused = 0;
+  for (const auto& r : mc.runs) {
+    hits += r.obstacle_hits;
+    refused += r.refused_moves;
+  }
+  j["obstacle_hits"] = hits;
+  j["refused_moves"] = refused;
+  j["uav_steps"] = mc.uav_steps;
+  j["runs_resumed"] = mc.runs_resumed;
+  j["wall_s"] = mc.wall_s;
+  j["cpu_s"] = mc.cpu_s;
+  j["world_build_s"] = world.build_s;
+  j["free_range_m"] = world.mapping.free_range_m;
+  const int64_t fresh =
+      mc.uav_steps * (config.mc_runs - mc.runs_resumed) / std::max(1, config.mc_runs);
+  j["uav_steps_per_s"] = mc.wall_s > 0 ? double(fresh) / mc.wall_s : 0.0;
+  j["uav_steps_per_cpu_s"] = mc.cpu_s > 0 ? double(fresh) / mc.cpu_s : 0.0;
+  WriteFileAtomic((fs::path(dir) / "summary.json").string(), j.dump(2) + "\n");
+}
+
+std::string SrTable(const MonteCarloResult& mc, const mission::MissionConfig& config) {
+  std::string out = fmt::format("{:>8}  {:>26}  {:>26}  {:>8}\n", "episode",
+                                "SR cumulative [95% CI]", "SR per episode [95% CI]", "P_e");
+  std::vector<int> show;
+  for (int e : {1, 10, 20, 30, 40, 50, 60, 70, 80, 90, 100})
+    if (e <= config.episodes) show.push_back(e);
+  if (show.empty() || show.back() != config.episodes) show.push_back(config.episodes);
+  for (int e : show) {
+    const auto& c = mc.sr.cumulative[static_cast<size_t>(e - 1)];
+    const auto& p = mc.sr.per_episode[static_cast<size_t>(e - 1)];
+    out += fmt::format("{:>8}  {:>8.3f} [{:.3f}, {:.3f}]  {:>8.3f} [{:.3f}, {:.3f}]  {:>8.2f}\n", e,
+                       c.mean, c.lo, c.hi, p.mean, p.lo, p.hi,
+                       mc.sr.success_fraction[static_cast<size_t>(e - 1)]);
+  }
+  return out;
+}
+
+}  // namespace drnsim::experiment

@@ -1,0 +1,86 @@
+// Parameters of the 2-D occupancy grid and the 3-D OctoMap built from the radar's scans
+// (spec §4 "Occupancy grid", App. A eqs. 31–32), and the UAV pose a scan is taken from.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "drnsim/grid/navigation_grid.h"
+#include "drnsim/scene/scene_spec.h"
+
+namespace drnsim::mapping {
+
+/// What a beam without a return (ScanVector::kNoReturn) says (spec §4).
+enum class NoReturnRange {
+  kFreeRange,  ///< cells are free up to `free_range_m` (capped at the max range) [choice]
+  kMaxRange,   ///< cells are free up to the radar's max range c·T_f/2 (the classical reading)
+};
+
+/// Normalisation of the mapping reward r_m (eq. 13, spec §4).
+enum class MappingRewardNorm {
+  kPerCell,  ///< −(1/N_cell) Σ_{j∈I} b_j log2 b_j [choice], on the scale of r_c and r_d
+  kSum,      ///< −Σ_{j∈I} b_j log2 b_j, the paper-literal eq. 13
+};
+
+/// Occupancy-grid parameters (spec §4). Probabilities are occupancy beliefs b ∈ (0, 1).
+struct MappingParams {
+  double prior = 0.5;       ///< b_0 of every cell at the start of an episode (App. A)
+  double p_free = 0.3;      ///< inverse sensor model of a cell nearer than the return [choice]
+  double p_occupied = 0.7;  ///< inverse sensor model of a cell at the return [choice]
+  double p_min = 0.03;      ///< beliefs are clamped to [p_min, p_max] after every update
+  double p_max = 0.97;      ///<   (log-odds clamp) [choice]
+
+  NoReturnRange no_return = NoReturnRange::kFreeRange;
+  /// r_free, metres: a beam with no return marks its cells free up to this range (capped at
+  /// the radar's max range) [choice]. Spec §4: the largest range at which a wall of the
+  /// default material at normal incidence is still detected with P_d ≥ 0.99 — about 6.5 m for
+  /// the default radar. The mission computes it from the radar and overrides this default.
+  double free_range_m = 6.5;
+
+  /// Range offset of the occupied band, in cells: with R' = R + hit_offset_cells · Δ the cells
+  /// whose centre lies within Δ/2 of R' (and the cell containing the axis point at R') are
+  /// occupied, the nearer ones free. 0 = spec-literal (band centred on the detected range).
+  /// 0.5 centres the band half a cell behind the return, on the centre of a wall cell hit at
+  /// normal incidence (see docs/mapping.md, "Where the occupied band sits").
+  double hit_offset_cells = 0.0;
+
+  /// Half-width of a beam's footprint cone, degrees; 0 = half the radar's steering step
+  /// (2.5° for the default 5° step, spec §4).
+  double beam_half_width_deg = 0.0;
+
+  MappingRewardNorm mapping_reward = MappingRewardNorm::kPerCell;
+
+  /// Voxel side of the 3-D OctoMap built from the same scans, metres (spec §4 "OctoMap").
+  double octomap_resolution_m = 0.1;
+
+  /// Throws InputError naming the key ("mapping.p_free", …) when a value is out of range:
+  /// 0 < p_min < p_free < prior < p_occupied < p_max < 1 is required (a free reading must
+  /// lower the belief, an occupied one raise it), free_range_m > 0, hit_offset_cells in
+  /// [0, 1], beam_half_width_deg in [0, 90), octomap_resolution_m > 0, all finite.
+  void Validate() const;
+};
+
+/// Half-width of the beam cone, radians (beam_half_width_deg, or half the steering step).
+double BeamHalfWidthRad(const MappingParams& params, const scene::RadarParams& radar);
+
+/// The range up to which a no-return beam marks cells free, metres (spec §4): free_range_m
+/// capped at MaxRangeM(radar), or MaxRangeM(radar) for NoReturnRange::kMaxRange.
+double NoReturnFreeRangeM(const MappingParams& params, const scene::RadarParams& radar);
+
+/// Where a scan is taken from: the UAV's position in the x–y plane (at the grid's flight
+/// altitude) and the radar's heading (yaw), counter-clockwise from +x. The radar's beam b
+/// points along yaw + BeamAzimuthDeg(radar, b) (counter-clockwise, elevation 0, spec §4).
+struct UavPose {
+  Eigen::Vector2d position_m{0.0, 0.0};
+  double yaw_rad = 0.0;
+
+  static UavPose FromDegrees(const Eigen::Vector2d& position_m, double yaw_deg);
+};
+
+/// Yaw of an axis heading (the direction of the last move, spec §1): right 0, up π/2,
+/// left π, down 3π/2.
+double HeadingYawRad(grid::Action heading);
+
+/// The pose of a UAV at the centre of `cell` looking along `heading` (grid mode).
+UavPose PoseAtCell(const grid::NavigationGrid& grid, grid::CellId cell, grid::Action heading);
+
+}  // namespace drnsim::mapping

@@ -1,0 +1,52 @@
+// One Monte Carlo run of a mission (spec §5): N_ep episodes of K steps with M UAVs on a grid
+// world. Beliefs and positions reset every episode; Q-tables persist across episodes. All of a
+// run's randomness comes from streams keyed by (seed, run, uav, purpose), so a run's result
+// depends on nothing but (world, config, run).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "drnsim/learning/cooperation.h"
+#include "drnsim/mapping/occupancy_belief.h"
+#include "drnsim/mission/mission_world.h"
+
+namespace drnsim::mission {
+
+/// What a run reports. Small enough to store per run for resume (runs/run_NNNNN.json).
+struct RunResult {
+  int run = 0;
+  /// Per episode: the success step k̂ (1-based, spec §7), or −1 when the episode never met
+  /// the arrival rule.
+  std::vector<int> khat;
+  /// Episodes (1-based) whose IS was recorded, and per recorded episode K values each:
+  /// the mean over UAVs of the per-UAV IS, and the IS of the fused team map (eq. 28).
+  std::vector<int> is_episodes;
+  std::vector<double> is_mean_uav;  ///< [recorded episode][step]
+  std::vector<double> is_team;      ///< [recorded episode][step]
+  int64_t uav_steps = 0;
+  int64_t obstacle_hits = 0;  ///< blocked moves penalised (spec §5)
+  int64_t refused_moves = 0;  ///< moves refused because another UAV held the cell
+};
+
+/// The full picture of a run's last episode and final tables (written for run 0).
+struct RunArtifacts {
+  std::vector<std::vector<grid::CellId>> trajectories;  ///< [uav][step 0..K] last episode
+  std::vector<std::vector<double>> rewards;             ///< [uav][step 1..K] last episode
+  learning::TeamQTables q;                              ///< final Q-tables
+  std::vector<std::vector<double>> belief_probability;  ///< [uav][cell] end of last episode
+  std::vector<double> team_probability;                 ///< fused
+  /// Every scan of the last episode, per UAV, for the OctoMap: (cell, heading, scan).
+  struct Scan {
+    grid::CellId cell;
+    grid::Action heading;
+    std::vector<double> range_m;
+  };
+  std::vector<std::vector<Scan>> scans;
+};
+
+/// Runs Monte Carlo run `run`. `artifacts` (optional) receives the last episode's details.
+RunResult RunMission(const MissionWorld& world, const MissionConfig& config, int run,
+                     RunArtifacts* artifacts = nullptr);
+
+}  // namespace drnsim::mission

@@ -1,0 +1,70 @@
+// The settings of a mission (spec §5–7): how many runs, episodes, steps and UAVs, the
+// cooperation scheme, rewards, arrival rule, radar range and noise. Read from a YAML config
+// (docs/config.md) plus `--set key=value` overrides, strictly: unknown keys and bad values are
+// InputErrors naming the file or the override, the key and what was expected.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "drnsim/learning/cooperation.h"
+#include "drnsim/learning/epsilon.h"
+#include "drnsim/learning/q_learning.h"
+#include "drnsim/learning/reward.h"
+#include "drnsim/mapping/mapping_params.h"
+#include "drnsim/sensing/radio.h"
+
+namespace drnsim::mission {
+
+/// Arrival rule for one target (spec §5).
+enum class Arrival {
+  kContinue,  ///< literal eq. 25: all UAVs keep moving; success = first step all see SNR ≥ ζ
+  kHover,     ///< a UAV at SNR ≥ ζ hovers (terminal); success = step the last one arrives
+};
+
+/// Which episodes record IS per step (IS costs a distance transform per UAV and step).
+enum class IsEpisodes { kFirstTwoAndLast, kAll, kNone };
+
+struct MissionConfig {
+  std::string scene;   ///< the scene a config names (optional; the CLI argument wins)
+  int mc_runs = 50;    ///< N_MC (spec §7)
+  int episodes = 100;  ///< N_ep (Table II)
+  int steps = 150;     ///< K (Table II)
+  int uavs = 2;        ///< M: the first M starts of the scene
+  uint64_t seed = 1;   ///< run r draws only from streams keyed by (seed, r, ...)
+  int threads = 0;     ///< 0 = all cores (results do not depend on it)
+
+  learning::CooperationParams cooperation{learning::CooperationScheme::kCentralized};
+  learning::QLearningParams q;    ///< α = 0.99, γ = 0.9 (spec §5)
+  learning::RewardParams reward;  ///< η = 1, ξ1 = ξ2 = 0.3
+  Arrival arrival = Arrival::kContinue;
+  sensing::DetectionRewardMode detection_reward = sensing::DetectionRewardMode::kDb;
+
+  double radar_range_m = 7.5;      ///< RR = c·T_f/2: 7.5 m (T_f = 50 ns) or 3.75 m (25 ns)
+  bool radar_noise = true;         ///< false: noiseless radar (deterministic scans, cached maps)
+  mapping::MappingParams mapping;  ///< free_range_m is derived from the radar unless set
+  bool free_range_from_radar = true;
+
+  IsEpisodes is_episodes = IsEpisodes::kFirstTwoAndLast;
+
+  /// The ε schedule of Table II for this N_ep and K.
+  learning::EpsilonSchedule Epsilon() const {
+    learning::EpsilonSchedule s;
+    s.num_episodes = episodes;
+    s.steps_per_episode = steps;
+    return s;
+  }
+};
+
+/// Reads a config file (empty path = defaults) and applies `overrides` ("key=value", dotted
+/// keys for nested settings, e.g. "radar.range_m=3.75"), then validates.
+MissionConfig LoadMissionConfig(const std::string& path, const std::vector<std::string>& overrides);
+
+/// The fully resolved config as YAML (every key, with the version and seed), for config.yaml.
+std::string MissionConfigYaml(const MissionConfig& c, const std::string& scene);
+
+const char* ToString(Arrival a);
+const char* ToString(IsEpisodes e);
+
+}  // namespace drnsim::mission

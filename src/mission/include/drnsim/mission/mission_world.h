@@ -1,0 +1,55 @@
+// Everything a mission reads and never writes, built once per (scene, config) and shared by
+// all Monte Carlo runs and threads (ARCHITECTURE.md, "model vs state"): the grid model, the
+// traversability cache (Bullet sweeps), the radar with its noiseless cache per (cell,
+// heading), the LOS cache per (cell, target), the beam footprints per (cell, heading), and the
+// radio constants per target.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "drnsim/grid/grid_model.h"
+#include "drnsim/grid/traversability.h"
+#include "drnsim/mapping/beam_footprint.h"
+#include "drnsim/mapping/mapping_params.h"
+#include "drnsim/mission/mission_config.h"
+#include "drnsim/physics/collision_world.h"
+#include "drnsim/sensing/los_cache.h"
+#include "drnsim/sensing/radar_cache.h"
+#include "drnsim/sensing/radio.h"
+
+namespace drnsim::mission {
+
+struct MissionWorld {
+  std::shared_ptr<const grid::GridModel> model;
+  std::unique_ptr<physics::CollisionWorld> collision;
+  std::unique_ptr<grid::Traversability> traversability;
+  scene::RadarParams radar;  ///< the scene's, with the config's range
+  std::unique_ptr<sensing::RadarModel> radar_model;
+  std::unique_ptr<sensing::RadarCache> radar_cache;
+  std::unique_ptr<sensing::LosCache> los;
+  std::vector<sensing::RadioConstants> radio;  ///< per target
+  mapping::MappingParams mapping;              ///< with r_free resolved
+  std::unique_ptr<mapping::BeamFootprintCache> footprints;
+  /// Noiseless radar only: the scan vector per (free cell slot, axis heading).
+  std::vector<sensing::ScanVector> noiseless_scans;
+  std::vector<int32_t> cell_slot;  ///< CellId → index among free cells, or −1
+  double build_s = 0;              ///< wall time to build the world
+
+  const grid::NavigationGrid& grid() const { return model->grid(); }
+  const sensing::ScanVector& NoiselessScan(grid::CellId c, int heading) const {
+    return noiseless_scans[static_cast<size_t>(cell_slot[static_cast<size_t>(c)]) * 4 +
+                           static_cast<size_t>(heading)];
+  }
+};
+
+/// The radar parameters of a config: the scene's, with T_f set from the radar range
+/// (RR = c·T_f/2, spec §4).
+scene::RadarParams RadarParamsFor(const scene::RadarParams& scene_radar, double range_m);
+
+/// Builds the world; checks that the scene has at least `config.uavs` UAV starts and one
+/// target (InputError naming the scene file otherwise).
+std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid::GridModel> model,
+                                                      const MissionConfig& config);
+
+}  // namespace drnsim::mission

@@ -1,0 +1,248 @@
+#include "drnsim/mission/mission_config.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "drnsim/core/error.h"
+#include "drnsim/core/io.h"
+#include "drnsim/core/version.h"
+#include "drnsim/core/yaml_reader.h"
+
+namespace drnsim::mission {
+namespace {
+
+// Applies "a.b.c=value" to the YAML tree, creating mappings on the way.
+void ApplyOverride(YAML::Node& root, const std::string& text) {
+  size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    ThrowInputError("--set", 0, "", fmt::format("'{}'", text), "key=value (e.g. xi=0.3)");
+  std::string key = text.substr(0, eq), value = text.substr(eq + 1);
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+  YAML::Node value_node;
+  try {
+    value_node = YAML::Load(value);
+  } catch (const YAML::Exception&) {
+    value_node = YAML::Node(value);
+  }
+  // yaml-cpp nodes are handles: walk down by reassigning copies of the children.
+  std::vector<YAML::Node> chain{root};
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node child = chain.back()[parts[i]];
+    if (!child.IsDefined() || child.IsNull()) {
+      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      child = chain.back()[parts[i]];
+    }
+    if (!child.IsMap())
+      ThrowInputError("--set", 0, key, fmt::format("'{}' under a key that is not a mapping", text),
+                      "a dotted path through mappings");
+    chain.push_back(child);
+  }
+  chain.back()[parts.back()] = value_node;
+}
+
+template <typename Enum>
+Enum ParseChoice(YamlMap& m, const std::string& key, Enum fallback,
+                 std::initializer_list<std::pair<const char*, Enum>> choices) {
+  if (!m.Has(key)) {
+    m.GetString(key, "");  // mark as read
+    return fallback;
+  }
+  std::string v = m.GetString(key);
+  std::string names;
+  for (const auto& [name, value] : choices) {
+    if (v == name) return value;
+    names += (names.empty() ? "" : ", ") + std::string(name);
+  }
+  m.Fail(key, fmt::format("'{}'", v), "one of: " + names);
+}
+
+int PositiveInt(YamlMap& m, const std::string& key, int fallback) {
+  int v = m.GetInt(key, fallback);
+  if (v < 1) m.Fail(key, fmt::format("{}", v), "an integer >= 1");
+  return v;
+}
+
+double NonNegative(YamlMap& m, const std::string& key, double fallback) {
+  double v = m.GetDouble(key, fallback);
+  if (v < 0) m.Fail(key, fmt::format("{}", v), "a number >= 0");
+  return v;
+}
+
+}  // namespace
+
+const char* ToString(Arrival a) { return a == Arrival::kContinue ? "continue" : "hover"; }
+const char* ToString(IsEpisodes e) {
+  switch (e) {
+    case IsEpisodes::kAll:
+      return "all";
+    case IsEpisodes::kNone:
+      return "none";
+    default:
+      return "first_two_and_last";
+  }
+}
+
+MissionConfig LoadMissionConfig(const std::string& path,
+                                const std::vector<std::string>& overrides) {
+  YAML::Node root(YAML::NodeType::Map);
+  std::string file = path.empty() ? std::string("<defaults>") : path;
+  if (!path.empty()) root = YamlMap::LoadFile(path).node();
+  for (const auto& o : overrides) ApplyOverride(root, o);
+  if (!overrides.empty()) file = path.empty() ? "--set" : path + " + --set";
+  YamlMap m(root, file, "");
+
+  MissionConfig c;
+  m.GetString("drnsim_version", "");  // written into config.yaml; informative only
+  c.scene = m.GetString("scene", "");
+  c.mc_runs = PositiveInt(m, "mc_runs", c.mc_runs);
+  c.episodes = PositiveInt(m, "episodes", c.episodes);
+  c.steps = PositiveInt(m, "steps", c.steps);
+  c.uavs = PositiveInt(m, "uavs", c.uavs);
+  {
+    double s = m.GetDouble("seed", static_cast<double>(c.seed));
+    if (s < 0 || s != std::floor(s) || s > 9.007199254740992e15)
+      m.Fail("seed", fmt::format("{}", s), "a non-negative integer");
+    c.seed = static_cast<uint64_t>(s);
+  }
+  c.threads = m.GetInt("threads", 0);
+  if (c.threads < 0) m.Fail("threads", fmt::format("{}", c.threads), "0 (all cores) or more");
+
+  // Cooperation (spec §5).
+  if (m.Has("cooperation"))
+    c.cooperation.scheme =
+        learning::ParseCooperationScheme(m.GetString("cooperation"), m.KeyPath("cooperation"));
+  else
+    m.GetString("cooperation", "");
+  if (m.Has("best_abs"))
+    c.cooperation.best_abs = learning::ParseBestAbsMode(m.GetString("best_abs"), "best_abs");
+  else
+    m.GetString("best_abs", "");
+  if (m.Has("share")) {
+    // `state` is the name for the spec's reading of footnote 8 (sender_state).
+    std::string v = m.GetString("share");
+    c.cooperation.scope = v == "state" ? learning::ShareScope::kSenderState
+                                       : learning::ParseShareScope(v, m.KeyPath("share"));
+  } else
+    m.GetString("share", "");
+  c.cooperation.share_every = PositiveInt(m, "share_every", c.cooperation.share_every);
+  if (m.Has("comm_range_m")) {
+    std::string v = m.node()["comm_range_m"].Scalar();
+    if (v == "inf" || v == "unlimited" || v == ".inf") {
+      m.GetString("comm_range_m");
+      c.cooperation.comm_range_m = std::numeric_limits<double>::infinity();
+    } else {
+      c.cooperation.comm_range_m = NonNegative(m, "comm_range_m", 0);
+    }
+  } else {
+    m.GetString("comm_range_m", "");
+  }
+  c.cooperation.los_only = m.GetBool("comm_los_only", false);
+
+  // Learning and rewards (eqs. 8–13).
+  c.q.alpha = m.GetDouble("alpha", c.q.alpha);
+  c.q.gamma = m.GetDouble("gamma", c.q.gamma);
+  c.reward.eta = NonNegative(m, "eta", c.reward.eta);
+  double xi = NonNegative(m, "xi", 0.3);
+  c.reward.xi1 = NonNegative(m, "xi1", xi);
+  c.reward.xi2 = NonNegative(m, "xi2", xi);
+  c.arrival = ParseChoice(m, "arrival", Arrival::kContinue,
+                          {{"continue", Arrival::kContinue}, {"hover", Arrival::kHover}});
+  c.detection_reward = ParseChoice(m, "detection_reward", sensing::DetectionRewardMode::kDb,
+                                   {{"db", sensing::DetectionRewardMode::kDb},
+                                    {"linear", sensing::DetectionRewardMode::kLinear}});
+  c.is_episodes = ParseChoice(m, "is_episodes", IsEpisodes::kFirstTwoAndLast,
+                              {{"first_two_and_last", IsEpisodes::kFirstTwoAndLast},
+                               {"all", IsEpisodes::kAll},
+                               {"none", IsEpisodes::kNone}});
+
+  {
+    YamlMap r = m.GetMap("radar");
+    c.radar_range_m = r.GetDouble("range_m", c.radar_range_m);
+    if (!(c.radar_range_m > 0))
+      r.Fail("range_m", fmt::format("{}", c.radar_range_m), "a positive range in metres");
+    std::string noise = r.Has("noise") ? r.node()["noise"].Scalar() : std::string("on");
+    r.GetString("noise", "on");
+    if (noise == "on" || noise == "true")
+      c.radar_noise = true;
+    else if (noise == "off" || noise == "false")
+      c.radar_noise = false;
+    else
+      r.Fail("noise", fmt::format("'{}'", noise), "on or off");
+    r.Finish();
+  }
+  {
+    YamlMap mp = m.GetMap("mapping");
+    c.mapping.no_return = ParseChoice(mp, "no_return", mapping::NoReturnRange::kFreeRange,
+                                      {{"free_range", mapping::NoReturnRange::kFreeRange},
+                                       {"max_range", mapping::NoReturnRange::kMaxRange}});
+    c.mapping.mapping_reward = ParseChoice(mp, "reward_norm", mapping::MappingRewardNorm::kPerCell,
+                                           {{"per_cell", mapping::MappingRewardNorm::kPerCell},
+                                            {"sum", mapping::MappingRewardNorm::kSum}});
+    if (mp.Has("free_range_m") && mp.node()["free_range_m"].Scalar() == "radar") {
+      mp.GetString("free_range_m");  // derived from the radar (the default)
+    } else if (mp.Has("free_range_m")) {
+      c.mapping.free_range_m = mp.GetDouble("free_range_m");
+      if (!(c.mapping.free_range_m > 0))
+        mp.Fail("free_range_m", fmt::format("{}", c.mapping.free_range_m),
+                "a positive range in metres, or radar");
+      c.free_range_from_radar = false;
+    } else {
+      mp.GetDouble("free_range_m", 0);
+    }
+    // The return's range is a bin centre just in front of the wall face, so the band of
+    // "within half a cell" is moved half a cell back onto the wall cell [choice,
+    // docs/mapping.md]; 0 is the literal reading, which marks the free cell in front.
+    c.mapping.hit_offset_cells = mp.GetDouble("hit_offset_cells", 0.5);
+    c.mapping.p_free = mp.GetDouble("p_free", c.mapping.p_free);
+    c.mapping.p_occupied = mp.GetDouble("p_occupied", c.mapping.p_occupied);
+    c.mapping.p_min = mp.GetDouble("p_min", c.mapping.p_min);
+    c.mapping.p_max = mp.GetDouble("p_max", c.mapping.p_max);
+    mp.Finish();
+  }
+  m.Finish();
+
+  try {
+    c.q.Validate();
+    c.reward.Validate();
+    c.cooperation.Validate();
+    c.mapping.Validate();
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", file, e.what()));
+  }
+  return c;
+}
+
+std::string MissionConfigYaml(const MissionConfig& c, const std::string& scene) {
+  std::string comm = std::isinf(c.cooperation.comm_range_m)
+                         ? std::string("unlimited")
+                         : fmt::format("{}", c.cooperation.comm_range_m);
+  return fmt::format(
+      "# drnsim {} — fully resolved mission config\n"
+      "drnsim_version: {}\nscene: {}\n"
+      "mc_runs: {}\nepisodes: {}\nsteps: {}\nuavs: {}\nseed: {}\n"
+      "cooperation: {}\nbest_abs: {}\nshare: {}\nshare_every: {}\ncomm_range_m: {}\n"
+      "comm_los_only: {}\nalpha: {}\ngamma: {}\neta: {}\nxi1: {}\nxi2: {}\narrival: {}\n"
+      "detection_reward: {}\nis_episodes: {}\n"
+      "radar:\n  range_m: {}\n  noise: {}\n"
+      "mapping:\n  no_return: {}\n  reward_norm: {}\n  free_range_m: {}\n  hit_offset_cells: {}\n  "
+      "p_free: {}\n"
+      "  p_occupied: {}\n  p_min: {}\n  p_max: {}\n",
+      Version(), Version(), scene, c.mc_runs, c.episodes, c.steps, c.uavs, c.seed,
+      learning::ToString(c.cooperation.scheme), learning::ToString(c.cooperation.best_abs),
+      learning::ToString(c.cooperation.scope), c.cooperation.share_every, comm,
+      c.cooperation.los_only, c.q.alpha, c.q.gamma, c.reward.eta, c.reward.xi1, c.reward.xi2,
+      ToString(c.arrival),
+      (c.detection_reward == sensing::DetectionRewardMode::kDb ? "db" : "linear"),
+      ToString(c.is_episodes), c.radar_range_m, c.radar_noise ? "on" : "off",
+      c.mapping.no_return == mapping::NoReturnRange::kFreeRange ? "free_range" : "max_range",
+      c.mapping.mapping_reward == mapping::MappingRewardNorm::kPerCell ? "per_cell" : "sum",
+      c.free_range_from_radar ? std::string("radar") : fmt::format("{}", c.mapping.free_range_m),
+      c.mapping.hit_offset_cells, c.mapping.p_free, c.mapping.p_occupied, c.mapping.p_min,
+      c.mapping.p_max);
+}
+
+}  // namespace drnsim::mission

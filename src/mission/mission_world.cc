@@ -1,0 +1,68 @@
+#include "drnsim/mission/mission_world.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+
+#include "drnsim/core/error.h"
+#include "drnsim/sensing/radar_wall.h"
+
+namespace drnsim::mission {
+
+scene::RadarParams RadarParamsFor(const scene::RadarParams& scene_radar, double range_m) {
+  scene::RadarParams p = scene_radar;
+  p.frame_s = 2.0 * range_m / sensing::kSpeedOfLight_mps;
+  return p;
+}
+
+std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid::GridModel> model,
+                                                      const MissionConfig& config) {
+  auto t0 = std::chrono::steady_clock::now();
+  const auto& spec = model->spec();
+  if (static_cast<int>(model->uav_starts().size()) < config.uavs)
+    ThrowInputError(spec.file, 0, "uavs",
+                    fmt::format("{} UAV starts for a mission with uavs = {}",
+                                model->uav_starts().size(), config.uavs),
+                    fmt::format("at least {} entries in the scene's uavs list", config.uavs));
+  if (model->targets().empty())
+    ThrowInputError(spec.file, 0, "targets", "no targets", "at least one target");
+
+  auto w = std::make_shared<MissionWorld>();
+  w->model = model;
+  const auto& g = model->grid();
+  w->collision = std::make_unique<physics::CollisionWorld>(model->soup());
+  w->traversability = std::make_unique<grid::Traversability>(g, *w->collision, spec.uav_radius_m);
+
+  w->radar = RadarParamsFor(spec.radar, config.radar_range_m);
+  auto fan = std::make_shared<const sensing::RadarFan>(w->radar);
+  w->radar_model = std::make_unique<sensing::RadarModel>(
+      fan, model->rays(), sensing::ReflectivityByMaterial(spec, model->soup()), [&] {
+        std::vector<scene::PointScatterer> s(spec.scatterers.begin(), spec.scatterers.end());
+        return s;
+      }());
+  w->radar_cache = std::make_unique<sensing::RadarCache>(
+      sensing::RadarCache::Build(*w->radar_model, g, config.threads));
+  w->los = std::make_unique<sensing::LosCache>(sensing::LosCache::Build(*model));
+  for (const auto& t : model->targets())
+    w->radio.push_back(sensing::ComputeRadioConstants(spec.radio, g.cell_m(), t.power_dbm));
+
+  w->mapping = config.mapping;
+  if (config.free_range_from_radar)
+    w->mapping.free_range_m = sensing::FreeRangeM(*fan, spec.Material("default").reflectivity);
+  w->footprints = std::make_unique<mapping::BeamFootprintCache>(g, w->radar, w->mapping);
+
+  w->cell_slot.assign(static_cast<size_t>(g.num_cells()), -1);
+  for (size_t i = 0; i < g.free_cells().size(); ++i)
+    w->cell_slot[static_cast<size_t>(g.free_cells()[i])] = static_cast<int32_t>(i);
+  if (!config.radar_noise) {
+    w->noiseless_scans.resize(g.free_cells().size() * 4);
+    for (size_t i = 0; i < g.free_cells().size(); ++i)
+      for (int h = 0; h < 4; ++h)
+        sensing::ComputeScanVector(w->radar, w->radar_cache->Noiseless(g.free_cells()[i], h),
+                                   w->noiseless_scans[i * 4 + static_cast<size_t>(h)]);
+  }
+  w->build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return w;
+}
+
+}  // namespace drnsim::mission

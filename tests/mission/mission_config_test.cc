@@ -1,0 +1,85 @@
+// Mission configs: defaults, overrides, and named errors.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "drnsim/core/error.h"
+#include "drnsim/core/io.h"
+#include "drnsim/mission/mission_config.h"
+#include "test_support.h"
+
+namespace drnsim::mission {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string Error(const std::string& path, const std::vector<std::string>& sets) {
+  try {
+    LoadMissionConfig(path, sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(MissionConfig, DefaultsAreTheDefaultMission) {
+  MissionConfig c = LoadMissionConfig("", {});
+  EXPECT_EQ(c.mc_runs, 50);
+  EXPECT_EQ(c.episodes, 100);
+  EXPECT_EQ(c.steps, 150);
+  EXPECT_EQ(c.uavs, 2);
+  EXPECT_EQ(c.cooperation.scheme, learning::CooperationScheme::kCentralized);
+  EXPECT_DOUBLE_EQ(c.reward.eta, 1.0);
+  EXPECT_DOUBLE_EQ(c.reward.xi1, 0.3);
+  EXPECT_DOUBLE_EQ(c.reward.xi2, 0.3);
+  EXPECT_DOUBLE_EQ(c.q.alpha, 0.99);
+  EXPECT_DOUBLE_EQ(c.q.gamma, 0.9);
+  EXPECT_DOUBLE_EQ(c.radar_range_m, 7.5);
+  EXPECT_TRUE(c.radar_noise);
+  EXPECT_EQ(c.arrival, Arrival::kContinue);
+}
+
+TEST(MissionConfig, FileThenOverrides) {
+  std::string dir = test::TempDir();
+  WriteFileAtomic(dir + "/c.yaml",
+                  "mc_runs: 7\ncooperation: dc_bestabs\nxi: 1\nradar:\n  range_m: 3.75\n");
+  MissionConfig c = LoadMissionConfig(dir + "/c.yaml", {"xi2=0.5", "radar.noise=off", "share=state",
+                                                        "comm_range_m=4", "arrival=hover"});
+  EXPECT_EQ(c.mc_runs, 7);
+  EXPECT_EQ(c.cooperation.scheme, learning::CooperationScheme::kBestAbs);
+  EXPECT_DOUBLE_EQ(c.reward.xi1, 1.0);
+  EXPECT_DOUBLE_EQ(c.reward.xi2, 0.5);
+  EXPECT_DOUBLE_EQ(c.radar_range_m, 3.75);
+  EXPECT_FALSE(c.radar_noise);
+  EXPECT_EQ(c.cooperation.scope, learning::ShareScope::kSenderState);
+  EXPECT_DOUBLE_EQ(c.cooperation.comm_range_m, 4.0);
+  EXPECT_EQ(c.arrival, Arrival::kHover);
+}
+
+TEST(MissionConfig, ResolvedYamlRoundTrips) {
+  MissionConfig c =
+      LoadMissionConfig("", {"cooperation=dc_maxq", "seed=42", "detection_reward=linear"});
+  std::string dir = test::TempDir();
+  WriteFileAtomic(dir + "/r.yaml", MissionConfigYaml(c, "paper-single"));
+  MissionConfig back = LoadMissionConfig(dir + "/r.yaml", {});
+  EXPECT_EQ(MissionConfigYaml(back, "paper-single"), MissionConfigYaml(c, "paper-single"));
+  EXPECT_EQ(back.scene, "paper-single");
+  EXPECT_EQ(back.seed, 42u);
+}
+
+TEST(MissionConfig, ErrorsNameTheKey) {
+  EXPECT_THAT(Error("", {"episods=3"}), HasSubstr("key 'episods': got an unknown key"));
+  EXPECT_THAT(Error("", {"steps=0"}), HasSubstr("key 'steps': got 0, expected an integer >= 1"));
+  EXPECT_THAT(Error("", {"cooperation=tcp"}), HasSubstr("cooperation"));
+  EXPECT_THAT(Error("", {"cooperation=tcp"}), HasSubstr("dc_bestabs"));
+  EXPECT_THAT(Error("", {"radar.noise=loud"}),
+              HasSubstr("key 'radar.noise': got 'loud', expected on or off"));
+  EXPECT_THAT(Error("", {"arrival=land"}), HasSubstr("one of: continue, hover"));
+  EXPECT_THAT(Error("", {"novalue"}), HasSubstr("expected key=value"));
+  std::string dir = test::TempDir();
+  WriteFileAtomic(dir + "/c.yaml", "mc_runs: 5\nxi: -1\n");
+  std::string msg = Error(dir + "/c.yaml", {});
+  EXPECT_THAT(msg, HasSubstr("c.yaml:2: key 'xi': got -1, expected a number >= 0"));
+}
+
+}  // namespace
+}  // namespace drnsim::mission

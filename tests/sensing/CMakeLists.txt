@@ -1,0 +1,7 @@
+drnsim_add_test(sensing_radio_test
+  SOURCES radio_test.cc los_cache_test.cc
+  DEPS drnsim::sensing)
+drnsim_add_test(sensing_radar_test
+  SOURCES radar_test.cc radar_noise_test.cc radar_cache_test.cc radar_validation_test.cc
+          radar_alloc_test.cc
+  DEPS drnsim::sensing)
