@@ -1,5 +1,5 @@
 # cli: the drnsim executable — subcommands over the library modules.
-add_library(drnsim_cli_lib scene_commands.cc run_command.cc)
+add_library(drnsim_cli_lib scene_commands.cc run_command.cc radar_commands.cc)
 target_include_directories(drnsim_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drnsim_cli_lib PUBLIC drnsim::experiment CLI11::CLI11 nlohmann_json::nlohmann_json
                       PRIVATE drnsim_warnings)

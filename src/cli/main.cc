@@ -6,6 +6,7 @@
 
 #include "drnsim/core/error.h"
 #include "drnsim/core/version.h"
+#include "radar_commands.h"
 #include "run_command.h"
 #include "scene_commands.h"
 
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   drnsim::cli::AddRunCommand(app);
   drnsim::cli::AddSceneCommands(app);
+  drnsim::cli::AddRadarCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

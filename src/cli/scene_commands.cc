@@ -8,12 +8,21 @@
 #include "drnsim/core/version.h"
 #include "drnsim/grid/grid_model.h"
 #include "drnsim/grid/map_export.h"
+#include "drnsim/grid/traversability.h"
+#include "drnsim/physics/collision_world.h"
 #include "drnsim/scene/mesh_export.h"
+#include "drnsim/sensing/radio.h"
 
 namespace drnsim::cli {
 namespace {
 
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+int BlockedMovesBetweenFreeCells(const grid::GridModel& m) {
+  physics::CollisionWorld world(m.soup());
+  grid::Traversability t(m.grid(), world, m.spec().uav_radius_m);
+  return t.NumBlockedBetweenFreeCells();
+}
 
 nlohmann::json SceneInfoJson(const grid::GridModel& m) {
   const auto& soup = m.soup();
@@ -35,6 +44,17 @@ nlohmann::json SceneInfoJson(const grid::GridModel& m) {
                {"origin_m", {g.origin_m().x(), g.origin_m().y()}}};
   j["cells"] = g.num_cells();
   j["free_cells"] = g.free_cells().size();
+  // Directed (cell, action) pairs between two free cells that the UAV's sphere cannot sweep
+  // (spec §5: Bullet sweep from centre to centre).
+  j["blocked_moves_between_free_cells"] = BlockedMovesBetweenFreeCells(m);
+  // Derived radio constants (spec §3), computed from the parameters, never typed in.
+  const double power = m.targets().empty() ? 10.0 : m.targets()[0].power_dbm;
+  const auto rc = sensing::ComputeRadioConstants(m.spec().radio, g.cell_m(), power);
+  j["radio"] = {{"target_power_dbm", power},
+                {"rss_1m_los_dbm", rc.rss_1m_dbm},
+                {"rss_max_dbm", rc.rss_max_dbm},
+                {"zeta_db", rc.zeta_db},
+                {"rss_floor_dbm", rc.rss_floor_dbm}};
   j["uav_radius_m"] = m.spec().uav_radius_m;
   j["uavs"] = nlohmann::json::array();
   for (const auto& u : m.uav_starts()) {
@@ -67,6 +87,14 @@ void PrintSceneInfo(const grid::GridModel& m) {
   fmt::print("grid        {} x {} cells of {} m at altitude {} m, origin [{}, {}] m\n", g.width(),
              g.height(), g.cell_m(), g.altitude_m(), g.origin_m().x(), g.origin_m().y());
   fmt::print("free cells  {} of {}\n", g.free_cells().size(), g.num_cells());
+  fmt::print("blocked     {} moves between free cells (UAV sphere sweeps)\n",
+             j["blocked_moves_between_free_cells"].get<int>());
+  fmt::print(
+      "radio       RSS(1 m, LOS) {:.2f} dBm, RSS_max {:.2f} dBm, zeta {:.2f} dB, "
+      "RSS_floor {:.2f} dBm (target {} dBm)\n",
+      j["radio"]["rss_1m_los_dbm"].get<double>(), j["radio"]["rss_max_dbm"].get<double>(),
+      j["radio"]["zeta_db"].get<double>(), j["radio"]["rss_floor_dbm"].get<double>(),
+      j["radio"]["target_power_dbm"].get<double>());
   fmt::print("UAVs        {} (radius {} m)\n", m.uav_starts().size(), m.spec().uav_radius_m);
   for (size_t i = 0; i < m.uav_starts().size(); ++i) {
     Eigen::Vector2i c = g.Coords(m.uav_starts()[i].cell);

@@ -9,38 +9,13 @@
 
 #include "drnsim/core/error.h"
 #include "drnsim/core/io.h"
+#include "drnsim/core/npy.h"
 #include "drnsim/core/version.h"
 #include "drnsim/grid/map_export.h"
 #include "drnsim/mapping/octo_map.h"
 
 namespace drnsim::experiment {
 namespace fs = std::filesystem;
-
-std::string NpyFloat64(const std::vector<double>& data, const std::vector<size_t>& shape) {
-  size_t count = 1;
-  std::string dims;
-  for (size_t d : shape) {
-    count *= d;
-    dims += fmt::format("{}, ", d);
-  }
-  DRNSIM_DEMAND(count == data.size());
-  if (shape.size() > 1) dims.resize(dims.size() - 1);  // "(a, b)" but "(a,)" for 1-D
-  std::string header =
-      fmt::format("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}), }}", dims);
-  // Magic (6) + version (2) + length (2) + header + '\n', padded to a multiple of 64.
-  size_t total = 10 + header.size() + 1;
-  header.append((64 - total % 64) % 64, ' ');
-  header += '\n';
-  std::string out("\x93NUMPY\x01\x00", 8);
-  uint16_t len = static_cast<uint16_t>(header.size());
-  out += static_cast<char>(len & 0xff);
-  out += static_cast<char>(len >> 8);
-  out += header;
-  size_t off = out.size();
-  out.resize(off + data.size() * sizeof(double));
-  std::memcpy(out.data() + off, data.data(), data.size() * sizeof(double));
-  return out;
-}
 
 void WriteRunArtifacts(const std::string& dir, const mission::MissionWorld& world,
                        const mission::MissionConfig& config, const mission::RunArtifacts& a) {
@@ -62,12 +37,10 @@ void WriteRunArtifacts(const std::string& dir, const mission::MissionWorld& worl
   // Final Q-tables: (tasks, height, width, actions) so that q[0, y, x, a] is cell (x, y).
   for (int t = 0; t < a.q.num_tables(); ++t) {
     const auto& table = a.q.table(a.q.shared() ? 0 : t);
-    std::vector<double> v(table.values().begin(), table.values().end());
     std::string name = a.q.shared() ? "q_shared.npy" : fmt::format("q_uav{}.npy", t);
-    WriteFileAtomic(
-        (fs::path(dir) / name).string(),
-        NpyFloat64(v, {static_cast<size_t>(table.num_tasks()), static_cast<size_t>(g.height()),
-                       static_cast<size_t>(g.width()), 4}));
+    WriteNpy((fs::path(dir) / name).string(), table.values(),
+             {static_cast<size_t>(table.num_tasks()), static_cast<size_t>(g.height()),
+              static_cast<size_t>(g.width()), 4});
   }
 
   // Beliefs at the end of the last episode, the fused team map and the ground truth.

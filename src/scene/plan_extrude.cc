@@ -60,7 +60,7 @@ PlanRaster ParseAsciiPlan(const std::string& text, double cell_m, const Eigen::V
   return r;
 }
 
-PlanRaster ReadRosMap(const std::string& yaml_path, const SourceRef& ref) {
+PlanRaster ReadRosMap(const std::string& yaml_path, const SourceRef& ref, bool unknown_is_wall) {
   YamlMap m = [&] {
     try {
       return YamlMap::LoadFile(yaml_path);
@@ -104,8 +104,10 @@ PlanRaster ReadRosMap(const std::string& yaml_path, const SourceRef& ref) {
     for (int x = 0; x < pgm.width; ++x) {
       double v = pgm.at(x, row) / 255.0;
       double p = negate ? v : 1.0 - v;  // map_server's occupancy probability
-      // Only cells known to be occupied become walls; unknown space is left open.
-      r.wall[static_cast<size_t>(y) * r.width + x] = p > occ ? 1 : 0;
+      // map_server's trinary reading: occupied above occupied_thresh, free below
+      // free_thresh, unknown between (open unless the scene says unknown space is solid).
+      const bool wall = p > occ || (unknown_is_wall && p >= free_t);
+      r.wall[static_cast<size_t>(y) * r.width + x] = wall ? 1 : 0;
     }
   }
   return r;

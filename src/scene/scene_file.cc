@@ -110,6 +110,11 @@ PlanSource ParsePlan(YamlMap m, const std::string& base_dir, double grid_cell_m)
   if (!(plan.cell_m > 0)) m.Fail("cell_m", fmt::format("{}", plan.cell_m), "a positive number");
   if (plan.kind == PlanSource::Kind::kRosMap && m.Has("cell_m"))
     m.Fail("cell_m", "a cell size for a ROS map", "none (the map's YAML gives its resolution)");
+  plan.unknown_is_wall = m.GetString("unknown", "free") == "wall";
+  if (m.Has("unknown") && m.GetString("unknown") != "wall" && m.GetString("unknown") != "free")
+    m.Fail("unknown", fmt::format("'{}'", m.GetString("unknown")), "free or wall");
+  if (plan.kind != PlanSource::Kind::kRosMap && m.Has("unknown"))
+    m.Fail("unknown", "a setting for an ASCII plan", "none (ROS maps only)");
   auto o = m.GetVector<2>("origin_m", std::array<double, 2>{0, 0});
   plan.origin_m = {o[0], o[1]};
   plan.wall_height_m = Positive(m, "wall_height_m", 3.0, "a positive number");
@@ -318,7 +323,7 @@ TriangleSoup BuildGeometry(const SceneSpec& spec) {
   for (const auto& plan : spec.plans) {
     PlanRaster raster = plan.kind == PlanSource::Kind::kAscii
                             ? ParseAsciiPlan(plan.ascii, plan.cell_m, plan.origin_m, plan.ref)
-                            : ReadRosMap(plan.ros_yaml_path, plan.ref);
+                            : ReadRosMap(plan.ros_yaml_path, plan.ref, plan.unknown_is_wall);
     ExtrudePlan(raster, plan, soup);
   }
   if (soup.num_triangles() == 0)

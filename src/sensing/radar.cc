@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "drnsim/core/error.h"
 #include "drnsim/grid/grid_model.h"
@@ -13,6 +14,8 @@ namespace drnsim::sensing {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+// Four floats in one SIMD register (GCC/Clang vector extension).
+typedef float Float4 __attribute__((vector_size(16)));
 constexpr double kFourPiCubed = 64.0 * M_PI * M_PI * M_PI;
 
 void Require(bool ok, const char* key, double value, const char* expected) {
@@ -138,15 +141,15 @@ void RadarModel::Scan(const Eigen::Vector3d& position_m, double heading_deg, Rad
     if (w == 0.0f) continue;
     const float* g = fan.gains(static_cast<int>(k));
     float* a = acc + static_cast<size_t>(bin) * stride;
-    // Blocks of 4 (gain_stride is a multiple of 4) over non-aliasing pointers: one SSE
-    // multiply–add per block at -O2.
+    // Blocks of 4 floats (gain_stride is a multiple of 4) as a GCC/Clang vector type: one SSE
+    // (or NEON) multiply–add per block; the compiler does not vectorise this loop at -O2.
+    const Float4 wv = {w, w, w, w};
     for (int b = 0; b < stride; b += 4) {
-      float* __restrict ab = a + b;
-      const float* __restrict gb = g + b;
-      ab[0] += w * gb[0];
-      ab[1] += w * gb[1];
-      ab[2] += w * gb[2];
-      ab[3] += w * gb[3];
+      Float4 av, gv;
+      std::memcpy(&av, a + b, sizeof av);
+      std::memcpy(&gv, g + b, sizeof gv);
+      av += wv * gv;
+      std::memcpy(a + b, &av, sizeof av);
     }
   }
   const double unit_j = 4.0 * echo_constant_;

@@ -4,4 +4,5 @@ drnsim_add_test(grid_test
     navigation_grid_test.cc
     traversability_test.cc
     move_resolution_test.cc
+    grid_model_test.cc
   DEPS drnsim::grid)

@@ -20,7 +20,4 @@ void WriteMonteCarloOutputs(const std::string& dir, const mission::MissionWorld&
 /// The SR table printed by `drnsim run` (selected episodes, both readings with 95 % CI).
 std::string SrTable(const MonteCarloResult& mc, const mission::MissionConfig& config);
 
-/// NumPy .npy (version 1.0, little-endian float64, C order) of `data` with `shape`.
-std::string NpyFloat64(const std::vector<double>& data, const std::vector<size_t>& shape);
-
 }  // namespace drnsim::experiment

@@ -26,8 +26,10 @@ PlanRaster ParseAsciiPlan(const std::string& text, double cell_m, const Eigen::V
                           const SourceRef& ref);
 
 /// Reads a ROS map_server map (YAML + PGM): a pixel is a wall when its occupancy probability
-/// ((255 − v)/255, or v/255 with negate) exceeds occupied_thresh; unknown counts as free.
-PlanRaster ReadRosMap(const std::string& yaml_path, const SourceRef& ref);
+/// ((255 − v)/255, or v/255 with negate) exceeds occupied_thresh; unknown pixels (between
+/// free_thresh and occupied_thresh) are free, or walls when `unknown_is_wall`.
+PlanRaster ReadRosMap(const std::string& yaml_path, const SourceRef& ref,
+                      bool unknown_is_wall = false);
 
 /// Extrudes walls of `height_m` (full height, from z = 0) with merged side faces, plus floor
 /// and ceiling planes over the plan's extent when asked.

@@ -36,6 +36,9 @@ struct PlanSource {
   std::string ros_yaml_path;       ///< kRosMap: map_server YAML
   double cell_m = 0.0;             ///< kAscii: plan cell side (0 = the grid's cell_m)
   Eigen::Vector2d origin_m{0, 0};  ///< kAscii: world position of the plan's bottom-left corner
+  /// kRosMap: what the map's unknown pixels become (map_server reads them as unknown;
+  /// a laser map's unknown space is mostly the inside of walls and the outside).
+  bool unknown_is_wall = false;
   double wall_height_m = 3.0;
   bool floor = true;
   bool ceiling = true;

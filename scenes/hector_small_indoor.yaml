@@ -1,0 +1,19 @@
+# hector_gazebo_worlds small indoor scenario (assets/hector_small_indoor, BSD, TU Darmstadt):
+# several small connected rooms; a tiny, fast test case. The model is a solid block with the
+# rooms cut out, so cells inside the block are occupied (docs/grid.md).
+name: hector_small_indoor
+geometry:
+  meshes:
+    - file: ../assets/hector_small_indoor/small_indoor_scenario.dae
+      material: wall
+grid:
+  cell_m: 0.5
+  altitude_m: 1.0
+uav:
+  radius_m: 0.2
+# Starts in the large west room; the target at the far east end of the corridor.
+uavs:
+  - {cell: [6, 8]}
+  - {cell: [8, 8]}
+targets:
+  - {name: east, cell: [36, 3]}
