@@ -37,6 +37,10 @@ std::string RunResultJson(const mission::RunResult& r, const std::string& config
   j["is_episodes"] = r.is_episodes;
   j["is_mean_uav"] = r.is_mean_uav;
   j["is_team"] = r.is_team;
+  j["num_targets"] = r.num_targets;
+  j["found_step"] = r.found_step;
+  j["assign_instants"] = r.assign_instants;
+  j["shared_instants"] = r.shared_instants;
   j["uav_steps"] = r.uav_steps;
   j["obstacle_hits"] = r.obstacle_hits;
   j["refused_moves"] = r.refused_moves;
@@ -58,6 +62,10 @@ mission::RunResult RunResultFromJson(const std::string& text, const std::string&
     r.is_episodes = j.at("is_episodes").get<std::vector<int>>();
     r.is_mean_uav = j.at("is_mean_uav").get<std::vector<double>>();
     r.is_team = j.at("is_team").get<std::vector<double>>();
+    r.num_targets = j.at("num_targets").get<int>();
+    r.found_step = j.at("found_step").get<std::vector<int>>();
+    r.assign_instants = j.at("assign_instants").get<int64_t>();
+    r.shared_instants = j.at("shared_instants").get<int64_t>();
     r.uav_steps = j.at("uav_steps").get<int64_t>();
     r.obstacle_hits = j.at("obstacle_hits").get<int64_t>();
     r.refused_moves = j.at("refused_moves").get<int64_t>();

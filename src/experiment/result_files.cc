@@ -138,6 +138,41 @@ void WriteMonteCarloOutputs(const std::string& dir, const mission::MissionWorld&
     hits += r.obstacle_hits;
     refused += r.refused_moves;
   }
+  // Several targets (spec §6): mean found step per target and episode over the runs that
+  // found it, the fraction of runs that found it, and how often two UAVs shared a target.
+  if (!mc.runs.empty() && mc.runs[0].num_targets > 1) {
+    const int T = mc.runs[0].num_targets;
+    nlohmann::json targets = nlohmann::json::array();
+    for (int t = 0; t < T; ++t) {
+      std::vector<nlohmann::json> mean_step;
+      std::vector<double> found_fraction;
+      for (int e = 0; e < config.episodes; ++e) {
+        double sum = 0;
+        int n = 0;
+        for (const auto& r : mc.runs) {
+          int k = r.found_step[static_cast<size_t>(e) * T + t];
+          if (k > 0) {
+            sum += k;
+            ++n;
+          }
+        }
+        mean_step.push_back(n ? nlohmann::json(sum / n) : nlohmann::json(nullptr));
+        found_fraction.push_back(double(n) / double(mc.runs.size()));
+      }
+      targets.push_back({{"name", world.model->targets()[static_cast<size_t>(t)].name},
+                         {"mean_found_step_by_episode", mean_step},
+                         {"found_fraction_by_episode", found_fraction}});
+    }
+    j["targets"] = targets;
+    int64_t instants = 0, shared = 0;
+    for (const auto& r : mc.runs) {
+      instants += r.assign_instants;
+      shared += r.shared_instants;
+    }
+    j["assignment"] = mission::ToString(config.assignment);
+    j["assign_instants"] = instants;
+    j["shared_target_fraction"] = instants ? double(shared) / double(instants) : 0.0;
+  }
   j["obstacle_hits"] = hits;
   j["refused_moves"] = refused;
   j["uav_steps"] = mc.uav_steps;

@@ -5,6 +5,7 @@
 #include "drnsim/core/error.h"
 #include "drnsim/core/random.h"
 #include "drnsim/grid/move_resolution.h"
+#include "drnsim/learning/assignment.h"
 #include "drnsim/learning/epsilon.h"
 #include "drnsim/learning/policy.h"
 #include "drnsim/learning/q_learning.h"
@@ -58,12 +59,14 @@ RunResult RunMission(const MissionWorld& world, const MissionConfig& config, int
   const auto& model = *world.model;
   const int M = config.uavs;
   const int K = config.steps;
-  const int T = 1;  // one target: task 0 (several targets: issue 7)
-  const int target = 0;
+  // One target: one task, always assigned (spec §5). Several targets (spec §6): Q-tables are
+  // indexed by the assigned target, plus one task for the unassigned UAVs that only map.
+  const int T = static_cast<int>(model.targets().size());
+  const bool multi = T > 1;
+  const int num_tasks = multi ? T + 1 : 1;
+  const int unassigned = multi ? T : 0;
   const int num_states = g.num_cells();
   const auto& radio_params = model.spec().radio;
-  const auto& radio_c = world.radio[target];
-  const double target_power = model.targets()[target].power_dbm;
   const learning::EpsilonSchedule eps = config.Epsilon();
   const uint64_t run_key = static_cast<uint64_t>(run);
 
@@ -82,10 +85,11 @@ RunResult RunMission(const MissionWorld& world, const MissionConfig& config, int
                                     sensing::ScanVector::kNoReturn);
   }
 
-  learning::TeamQTables q = learning::TeamQTables::For(config.cooperation.scheme, M, T, num_states);
+  learning::TeamQTables q =
+      learning::TeamQTables::For(config.cooperation.scheme, M, num_tasks, num_states);
   const bool distributed = learning::IsDistributed(config.cooperation.scheme);
   learning::QSharing sharing;
-  if (distributed) sharing = learning::QSharing(config.cooperation, M, T, num_states);
+  if (distributed) sharing = learning::QSharing(config.cooperation, M, num_tasks, num_states);
   learning::NeighbourMask neighbours(M, true);
   const bool ranged = std::isfinite(config.cooperation.comm_range_m) || config.cooperation.los_only;
 
@@ -100,13 +104,100 @@ RunResult RunMission(const MissionWorld& world, const MissionConfig& config, int
   std::vector<double> reward(static_cast<size_t>(M));
   std::vector<uint8_t> arrived(static_cast<size_t>(M));
   std::vector<learning::RowKey> keys(static_cast<size_t>(M));
+  RunResult result;
+  // Task assignment state (spec §6).
+  std::vector<int> task(static_cast<size_t>(M), 0);             // this step's task per UAV
+  std::vector<uint8_t> found(static_cast<size_t>(T), 0);        // per target, this episode
+  std::vector<uint8_t> decoded(static_cast<size_t>(M) * T, 0);  // last measurement, [uav][t]
+  std::vector<double> rssi(static_cast<size_t>(M) * T, 0.0);
+  std::vector<double> r_d_of(static_cast<size_t>(M) * T, 0.0);
+  std::vector<int> available;
+  available.reserve(static_cast<size_t>(T));
+  learning::TaskBandits bandits;
+  if (multi && config.assignment == Assignment::kMab)
+    bandits = learning::TaskBandits(M, T, config.mab);
+  RandomStream assign_rng(config.seed, {run_key, uint64_t(StreamPurpose::kAssignment)});
+  int arm = -1;                    // the arm in play (MAB)
+  std::vector<int> arm_available;  // the available set the arm belongs to
+  double arm_reward_sum = 0;
+  int arm_reward_steps = 0;
+  auto close_arm = [&] {
+    if (arm >= 0 && arm_reward_steps > 0)
+      bandits.Update(arm_available, arm, arm_reward_sum / arm_reward_steps);  // eq. 21
+    arm = -1;
+    arm_reward_sum = 0;
+    arm_reward_steps = 0;
+  };
+  // Measures every unfound target from every UAV (shadowing drawn per measurement, in target
+  // order); marks targets found (SNR ≥ ζ by any UAV) at step k.
+  auto measure_all = [&](int e, int k) {
+    for (int i = 0; i < M; ++i) {
+      auto& u = uavs[static_cast<size_t>(i)];
+      for (int t = 0; t < T; ++t) {
+        const size_t it = static_cast<size_t>(i) * T + t;
+        decoded[it] = 0;
+        r_d_of[it] = 0;
+        if (multi && found[static_cast<size_t>(t)]) continue;
+        const auto meas =
+            sensing::Measure(radio_params, model.targets()[static_cast<size_t>(t)].power_dbm,
+                             world.los->at(t, u.cell), u.shadowing);
+        decoded[it] = meas.decoded;
+        rssi[it] = meas.rss_dbm;
+        r_d_of[it] = sensing::DetectionReward(meas, world.radio[static_cast<size_t>(t)],
+                                              config.detection_reward);
+        const bool at = meas.snr_db >= world.radio[static_cast<size_t>(t)].zeta_db;
+        arrived[static_cast<size_t>(i)] = (T == 1) ? at : arrived[static_cast<size_t>(i)];
+        if (multi && at && k > 0 && !found[static_cast<size_t>(t)]) {
+          found[static_cast<size_t>(t)] = 2;  // found during this step (settled below)
+          result.found_step[static_cast<size_t>(e - 1) * T + t] = k;
+        }
+      }
+    }
+  };
+  // An assignment instant (spec §6): random, max-RSSI (eq. 23) or the UCB bandit (eqs. 18–22).
+  auto assign = [&](bool new_play) {
+    available.clear();
+    for (int t = 0; t < T; ++t) {
+      if (found[static_cast<size_t>(t)]) continue;
+      for (int i = 0; i < M; ++i)
+        if (decoded[static_cast<size_t>(i) * T + t]) {
+          available.push_back(t);
+          break;
+        }
+    }
+    if (config.assignment == Assignment::kMab) {
+      if (new_play) close_arm();
+      if (available.empty()) {
+        for (auto& x : task) x = unassigned;
+        return;
+      }
+      arm = bandits.Select(available, assign_rng);
+      arm_available = available;
+      const auto& a = bandits.Arms(available)[static_cast<size_t>(arm)];
+      for (int i = 0; i < M; ++i) {
+        int t = a.target_of_uav[static_cast<size_t>(i)];
+        task[static_cast<size_t>(i)] = t < 0 ? unassigned : t;
+      }
+      return;
+    }
+    for (int i = 0; i < M; ++i) {
+      std::span<const uint8_t> dec(decoded.data() + static_cast<size_t>(i) * T,
+                                   static_cast<size_t>(T));
+      std::span<const double> rs(rssi.data() + static_cast<size_t>(i) * T, static_cast<size_t>(T));
+      int t = config.assignment == Assignment::kRandom
+                  ? learning::AssignRandomTarget(dec, found, assign_rng)
+                  : learning::AssignMaxRssiTarget(rs, dec, found);
+      task[static_cast<size_t>(i)] = t < 0 ? unassigned : t;
+    }
+  };
   grid::ResolvedMoves moves;
   moves.cells.reserve(static_cast<size_t>(M));
   moves.outcomes.reserve(static_cast<size_t>(M));
 
-  RunResult result;
   result.run = run;
   result.khat.assign(static_cast<size_t>(config.episodes), -1);
+  result.num_targets = T;
+  if (multi) result.found_step.assign(static_cast<size_t>(config.episodes) * T, -1);
 
   for (int e = 1; e <= config.episodes; ++e) {
     const bool last = e == config.episodes;
@@ -120,9 +211,19 @@ RunResult RunMission(const MissionWorld& world, const MissionConfig& config, int
       u.hovering = false;
       u.belief.Reset();
     }
+    if (multi) {
+      std::fill(found.begin(), found.end(), 0);
+      if (config.assignment == Assignment::kMab) {
+        close_arm();
+        if (!config.mab.persist) bandits.Reset();
+      }
+      measure_all(e, 0);  // what the UAVs hear at their starts, for the first instant
+      std::fill(task.begin(), task.end(), unassigned);
+    }
     if (artifacts && last) {
       artifacts->trajectories.assign(static_cast<size_t>(M), {});
       artifacts->rewards.assign(static_cast<size_t>(M), {});
+      artifacts->tasks.assign(static_cast<size_t>(M), {});
       artifacts->scans.assign(static_cast<size_t>(M), {});
       for (int i = 0; i < M; ++i)
         artifacts->trajectories[static_cast<size_t>(i)].push_back(
@@ -131,6 +232,27 @@ RunResult RunMission(const MissionWorld& world, const MissionConfig& config, int
 
     for (int k = 1; k <= K; ++k) {
       const double epsilon = learning::Epsilon(eps, e, k);
+      if (multi) {
+        const bool instant = k <= config.AssignUntil() && (k - 1) % config.assign_every == 0;
+        const bool per_step = config.assignment == Assignment::kMab &&
+                              config.mab.schedule == learning::MabSchedule::kPerStep;
+        if (instant) {
+          ++result.assign_instants;
+          assign(true);
+          bool shared = false;
+          for (int i = 0; i < M; ++i)
+            for (int j = 0; j < i; ++j)
+              shared = shared || (task[static_cast<size_t>(i)] != unassigned &&
+                                  task[static_cast<size_t>(i)] == task[static_cast<size_t>(j)]);
+          result.shared_instants += shared;
+        } else if (per_step) {
+          // Literal schedule (spec §6 option): for τ steps after an instant the team plays
+          // one arm per step; then the arm eq. 20 picks holds until the next instant.
+          int since = (k - 1) % config.assign_every;
+          if (k <= config.AssignUntil() + config.assign_every && since <= config.mab.training_steps)
+            assign(true);
+        }
+      }
       // 1. Actions: ε-greedy; a blocked move costs −1 for (s, a) with s' = s, then the UAV
       //    selects again among the open moves in the same step (spec §5).
       for (int i = 0; i < M; ++i) {
@@ -142,6 +264,7 @@ RunResult RunMission(const MissionWorld& world, const MissionConfig& config, int
         desired[si] = u.cell;
         if (u.hovering) continue;
         learning::QTable& table = q.table(i);
+        const int target = task[si];
         int a = learning::EpsilonGreedyAction(table, target, u.cell, learning::kAllActions, epsilon,
                                               u.explore);
         if (world.traversability->IsBlocked(u.cell, static_cast<Action>(a))) {
@@ -175,6 +298,9 @@ RunResult RunMission(const MissionWorld& world, const MissionConfig& config, int
       // 3. Sensing and rewards (eqs. 9–13), 4. local Q updates in UAV index order (eq. 8,
       //    eq. 14 for CC's shared table).
       bool all_arrived = true;
+      std::fill(arrived.begin(), arrived.end(), 0);
+      measure_all(e, k);
+      double team_r_d = 0;
       for (int i = 0; i < M; ++i) {
         auto& u = uavs[static_cast<size_t>(i)];
         const size_t si = static_cast<size_t>(i);
@@ -188,14 +314,16 @@ RunResult RunMission(const MissionWorld& world, const MissionConfig& config, int
         }
         const mapping::ScanUpdate su =
             u.belief.Update(*world.footprints, u.cell, u.heading, u.scan);
-        const sensing::RadioMeasurement meas = sensing::Measure(
-            radio_params, target_power, world.los->at(target, u.cell), u.shadowing);
-        const double r_d = sensing::DetectionReward(meas, radio_c, config.detection_reward);
-        const bool at_target = meas.snr_db >= radio_c.zeta_db;
+        const int target = task[si];
+        // η r_d of the assigned target; an unassigned UAV only maps (spec §6).
+        const double r_d =
+            multi && target == unassigned ? 0.0 : r_d_of[si * static_cast<size_t>(T) + target];
+        team_r_d += r_d;
+        const bool at_target = arrived[si] != 0;
         reward[si] =
             learning::CombineReward(config.reward, r_d, su.coverage_reward, su.mapping_reward);
         if (!u.hovering && action[si] != learning::kNoAction) {
-          const bool terminal = config.arrival == Arrival::kHover && at_target;
+          const bool terminal = !multi && config.arrival == Arrival::kHover && at_target;
           if (terminal)
             learning::QLearningTerminalUpdate(q.table(i), config.q, target, prev[si], action[si],
                                               reward[si]);
@@ -203,19 +331,36 @@ RunResult RunMission(const MissionWorld& world, const MissionConfig& config, int
             learning::QLearningUpdate(q.table(i), config.q, target, prev[si], action[si],
                                       reward[si], u.cell);
         }
-        if (config.arrival == Arrival::kHover) {
+        if (multi) {
+          // success with several targets: every target found (eq. 25), checked below
+        } else if (config.arrival == Arrival::kHover) {
           if (at_target) u.hovering = true;
           all_arrived = all_arrived && u.hovering;
         } else {
           all_arrived = all_arrived && at_target;
         }
-        keys[si] = learning::RowKey{target, prev[si]};
+        keys[si] = learning::RowKey{target, prev[si]};  // the row this step updated
         ++result.uav_steps;
         if (artifacts && last) {
           artifacts->trajectories[si].push_back(u.cell);
           artifacts->rewards[si].push_back(reward[si]);
+          artifacts->tasks[si].push_back(target);
           artifacts->scans[si].push_back({u.cell, u.heading, u.scan.range_m});
         }
+      }
+      if (multi) {
+        arm_reward_sum += team_r_d / M;  // eq. 21: the mean r_d over UAVs
+        ++arm_reward_steps;
+        all_arrived = true;
+        for (int t = 0; t < T; ++t) {
+          if (found[static_cast<size_t>(t)] == 2) found[static_cast<size_t>(t)] = 1;
+          all_arrived = all_arrived && found[static_cast<size_t>(t)];
+        }
+        // A UAV whose target is found is unassigned until the next instant.
+        for (int i = 0; i < M; ++i)
+          if (task[static_cast<size_t>(i)] != unassigned &&
+              found[static_cast<size_t>(task[static_cast<size_t>(i)])])
+            task[static_cast<size_t>(i)] = unassigned;
       }
       // 5. Cooperation after the local updates (Fig. 2, eqs. 15–17).
       if (distributed) {
@@ -251,6 +396,7 @@ RunResult RunMission(const MissionWorld& world, const MissionConfig& config, int
       }
     }
   }
+  if (multi && config.assignment == Assignment::kMab) close_arm();
   if (artifacts) {
     artifacts->q = q;
     artifacts->belief_probability.clear();

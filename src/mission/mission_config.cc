@@ -75,6 +75,17 @@ double NonNegative(YamlMap& m, const std::string& key, double fallback) {
 }  // namespace
 
 const char* ToString(Arrival a) { return a == Arrival::kContinue ? "continue" : "hover"; }
+const char* ToString(Assignment a) {
+  switch (a) {
+    case Assignment::kMaxRssi:
+      return "max_rssi";
+    case Assignment::kRandom:
+      return "random";
+    default:
+      return "mab";
+  }
+}
+
 const char* ToString(IsEpisodes e) {
   switch (e) {
     case IsEpisodes::kAll:
@@ -159,6 +170,24 @@ MissionConfig LoadMissionConfig(const std::string& path,
                                {"all", IsEpisodes::kAll},
                                {"none", IsEpisodes::kNone}});
 
+  c.assignment = ParseChoice(m, "assignment", Assignment::kMab,
+                             {{"mab", Assignment::kMab},
+                              {"max_rssi", Assignment::kMaxRssi},
+                              {"random", Assignment::kRandom}});
+  c.assign_every = PositiveInt(m, "assign_every", c.assign_every);
+  c.assign_until = m.GetInt("assign_until", 0);
+  if (c.assign_until < 0)
+    m.Fail("assign_until", fmt::format("{}", c.assign_until), "0 (K/2) or a step number");
+  {
+    YamlMap b = m.GetMap("mab");
+    c.mab.schedule = ParseChoice(b, "play", learning::MabSchedule::kPerInstant,
+                                 {{"per_instant", learning::MabSchedule::kPerInstant},
+                                  {"per_step", learning::MabSchedule::kPerStep}});
+    c.mab.persist = b.GetBool("persist", c.mab.persist);
+    c.mab.training_steps = PositiveInt(b, "tau", c.mab.training_steps);
+    c.mab.exploration = b.GetDouble("exploration", c.mab.exploration);
+    b.Finish();
+  }
   {
     YamlMap r = m.GetMap("radar");
     c.radar_range_m = r.GetDouble("range_m", c.radar_range_m);
@@ -210,6 +239,7 @@ MissionConfig LoadMissionConfig(const std::string& path,
     c.reward.Validate();
     c.cooperation.Validate();
     c.mapping.Validate();
+    c.mab.Validate();
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}: {}", file, e.what()));
   }
@@ -227,6 +257,8 @@ std::string MissionConfigYaml(const MissionConfig& c, const std::string& scene) 
       "cooperation: {}\nbest_abs: {}\nshare: {}\nshare_every: {}\ncomm_range_m: {}\n"
       "comm_los_only: {}\nalpha: {}\ngamma: {}\neta: {}\nxi1: {}\nxi2: {}\narrival: {}\n"
       "detection_reward: {}\nis_episodes: {}\n"
+      "assignment: {}\nassign_every: {}\nassign_until: {}\n"
+      "mab:\n  play: {}\n  persist: {}\n  tau: {}\n  exploration: {}\n"
       "radar:\n  range_m: {}\n  noise: {}\n"
       "mapping:\n  no_return: {}\n  reward_norm: {}\n  free_range_m: {}\n  hit_offset_cells: {}\n  "
       "p_free: {}\n"
@@ -237,7 +269,10 @@ std::string MissionConfigYaml(const MissionConfig& c, const std::string& scene) 
       c.cooperation.los_only, c.q.alpha, c.q.gamma, c.reward.eta, c.reward.xi1, c.reward.xi2,
       ToString(c.arrival),
       (c.detection_reward == sensing::DetectionRewardMode::kDb ? "db" : "linear"),
-      ToString(c.is_episodes), c.radar_range_m, c.radar_noise ? "on" : "off",
+      ToString(c.is_episodes), ToString(c.assignment), c.assign_every, c.assign_until,
+      c.mab.schedule == learning::MabSchedule::kPerInstant ? "per_instant" : "per_step",
+      c.mab.persist, c.mab.training_steps, c.mab.exploration, c.radar_range_m,
+      c.radar_noise ? "on" : "off",
       c.mapping.no_return == mapping::NoReturnRange::kFreeRange ? "free_range" : "max_range",
       c.mapping.mapping_reward == mapping::MappingRewardNorm::kPerCell ? "per_cell" : "sum",
       c.free_range_from_radar ? std::string("radar") : fmt::format("{}", c.mapping.free_range_m),

@@ -1,3 +1,3 @@
 drnsim_add_test(physics_test
-  SOURCES sweep_test.cc sweep_reference_test.cc uav_contacts_test.cc
+  SOURCES sweep_test.cc sweep_reference_test.cc uav_contacts_test.cc flight_test.cc
   DEPS drnsim::physics)

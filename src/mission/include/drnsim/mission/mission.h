@@ -24,6 +24,12 @@ struct RunResult {
   std::vector<int> is_episodes;
   std::vector<double> is_mean_uav;  ///< [recorded episode][step]
   std::vector<double> is_team;      ///< [recorded episode][step]
+  /// Several targets: per episode and target, the step at which it was found (−1: never),
+  /// [episode][target]; and the assignment instants at which two UAVs shared a target.
+  int num_targets = 1;
+  std::vector<int> found_step;
+  int64_t assign_instants = 0;
+  int64_t shared_instants = 0;
   int64_t uav_steps = 0;
   int64_t obstacle_hits = 0;  ///< blocked moves penalised (spec §5)
   int64_t refused_moves = 0;  ///< moves refused because another UAV held the cell
@@ -33,6 +39,9 @@ struct RunResult {
 struct RunArtifacts {
   std::vector<std::vector<grid::CellId>> trajectories;  ///< [uav][step 0..K] last episode
   std::vector<std::vector<double>> rewards;             ///< [uav][step 1..K] last episode
+  /// Several targets: the task each UAV worked for at each step of the last episode (the
+  /// assigned target, or num_targets when unassigned), [uav][step 1..K].
+  std::vector<std::vector<int>> tasks;
   learning::TeamQTables q;                              ///< final Q-tables
   std::vector<std::vector<double>> belief_probability;  ///< [uav][cell] end of last episode
   std::vector<double> team_probability;                 ///< fused

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "drnsim/learning/bandit.h"
 #include "drnsim/learning/cooperation.h"
 #include "drnsim/learning/epsilon.h"
 #include "drnsim/learning/q_learning.h"
@@ -22,6 +23,9 @@ enum class Arrival {
   kContinue,  ///< literal eq. 25: all UAVs keep moving; success = first step all see SNR ≥ ζ
   kHover,     ///< a UAV at SNR ≥ ζ hovers (terminal); success = step the last one arrives
 };
+
+/// Task assignment with several targets (spec §6).
+enum class Assignment { kMab, kMaxRssi, kRandom };
 
 /// Which episodes record IS per step (IS costs a distance transform per UAV and step).
 enum class IsEpisodes { kFirstTwoAndLast, kAll, kNone };
@@ -48,6 +52,15 @@ struct MissionConfig {
 
   IsEpisodes is_episodes = IsEpisodes::kFirstTwoAndLast;
 
+  // Several targets (spec §6); ignored with one target.
+  Assignment assignment = Assignment::kMab;
+  int assign_every = 20;    ///< steps between assignment instants (k = 1, 21, 41, …)
+  int assign_until = 0;     ///< last step that may be an instant; 0 = K/2
+  learning::UcbParams mab;  ///< mab.play, mab.persist, mab.tau, mab.exploration
+
+  /// The last step that may be an assignment instant.
+  int AssignUntil() const { return assign_until > 0 ? assign_until : steps / 2; }
+
   /// The ε schedule of Table II for this N_ep and K.
   learning::EpsilonSchedule Epsilon() const {
     learning::EpsilonSchedule s;
@@ -66,5 +79,6 @@ std::string MissionConfigYaml(const MissionConfig& c, const std::string& scene);
 
 const char* ToString(Arrival a);
 const char* ToString(IsEpisodes e);
+const char* ToString(Assignment a);
 
 }  // namespace drnsim::mission

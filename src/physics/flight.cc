@@ -1,0 +1,361 @@
+#include "drnsim/physics/flight.h"
+
+#include <btBulletDynamicsCommon.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <utility>
+
+#include "drnsim/core/error.h"
+
+namespace drnsim::physics {
+
+namespace {
+
+btVector3 ToBt(const Eigen::Vector3d& v) {
+  return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()),
+                   static_cast<btScalar>(v.z()));
+}
+btVector3 ToBt(const Eigen::Vector3f& v) { return btVector3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d ToEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+[[noreturn]] void Fail(const std::string& field, double got, const std::string& expected) {
+  ThrowInputError("", 0, "flight." + field, fmt::format("{}", got), expected);
+}
+void RequirePositive(const std::string& field, double v, const std::string& unit) {
+  if (!(std::isfinite(v) && v > 0)) Fail(field, v, "a finite value > 0 " + unit);
+}
+void RequireNonNegative(const std::string& field, double v, const std::string& unit) {
+  if (!(std::isfinite(v) && v >= 0)) Fail(field, v, "a finite value >= 0 " + unit);
+}
+
+// An angle wrapped into (−π, π].
+double WrapAngle(double a) {
+  a = std::remainder(a, 2 * std::numbers::pi);  // [−π, π]
+  return a <= -std::numbers::pi ? a + 2 * std::numbers::pi : a;
+}
+
+// Above this many physics steps one StepUntilArrived call is surely a configuration mistake.
+constexpr double kMaxStepsPerCall = 1e9;
+// Contact-log entries reserved up front, so that ordinary brushes with walls do not allocate.
+constexpr size_t kReservedContacts = 4096;
+
+}  // namespace
+
+void FlightParams::Validate() const {
+  RequirePositive("mass_kg", mass_kg, "kg");
+  RequirePositive("radius_m", radius_m, "m");
+  RequireNonNegative("linear_drag_ns_per_m", linear_drag_ns_per_m, "N·s/m");
+  RequirePositive("max_accel_mps2", max_accel_mps2, "m/s²");
+  RequirePositive("max_speed_mps", max_speed_mps, "m/s");
+  RequirePositive("braking_accel_mps2", braking_accel_mps2, "m/s²");
+  if (!(braking_accel_mps2 <= max_accel_mps2))
+    Fail("braking_accel_mps2", braking_accel_mps2,
+         fmt::format("<= max_accel_mps2 = {} m/s²", max_accel_mps2));
+  RequirePositive("position_gain_per_s", position_gain_per_s, "1/s");
+  RequirePositive("velocity_gain_per_s", velocity_gain_per_s, "1/s");
+  RequirePositive("physics_rate_hz", physics_rate_hz, "Hz");
+  // Explicit first-order velocity loop: k_v·dt ≤ 0.5 keeps it monotone with margin.
+  if (!(velocity_gain_per_s <= 0.5 * physics_rate_hz))
+    Fail("velocity_gain_per_s", velocity_gain_per_s,
+         fmt::format("<= physics_rate_hz / 2 = {} 1/s", 0.5 * physics_rate_hz));
+  // Discrete contacts: a step at full speed must stay well inside the sphere.
+  if (!(max_speed_mps / physics_rate_hz <= 0.25 * radius_m))
+    Fail("physics_rate_hz", physics_rate_hz,
+         fmt::format(">= 4 · max_speed_mps / radius_m = {} Hz", 4 * max_speed_mps / radius_m));
+  RequirePositive("arrival_tolerance_m", arrival_tolerance_m, "m");
+  RequirePositive("arrival_speed_mps", arrival_speed_mps, "m/s");
+  RequirePositive("step_timeout_s", step_timeout_s, "s");
+  if (!(step_timeout_s * physics_rate_hz <= kMaxStepsPerCall))
+    Fail("step_timeout_s", step_timeout_s,
+         fmt::format("<= {} s (1e9 steps at physics_rate_hz)", kMaxStepsPerCall / physics_rate_hz));
+  RequirePositive("max_yaw_rate_dps", max_yaw_rate_dps, "degrees/s");
+  RequireNonNegative("yaw_hold_distance_m", yaw_hold_distance_m, "m");
+  RequireNonNegative("gravity_mps2", gravity_mps2, "m/s²");
+  RequireNonNegative("friction", friction, "");
+  if (!(std::isfinite(restitution) && restitution >= 0 && restitution <= 1))
+    Fail("restitution", restitution, "a value in [0, 1]");
+}
+
+struct FlightWorld::Impl {
+  FlightParams params;
+  double dt = 0;  // s
+
+  // ~Impl takes the bodies out of the world first; members then go in reverse order.
+  std::unique_ptr<btDefaultCollisionConfiguration> configuration;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btDbvtBroadphase> broadphase;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+  std::unique_ptr<btDiscreteDynamicsWorld> world;
+  std::unique_ptr<btTriangleMesh> mesh;                // null for an empty soup
+  std::unique_ptr<btBvhTriangleMeshShape> mesh_shape;  // null for an empty soup
+  std::unique_ptr<btCollisionObject> mesh_object;      // null for an empty soup
+  std::unique_ptr<btSphereShape> uav_shape;            // one shape for every UAV
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  std::vector<Eigen::Vector3d> targets;
+  std::vector<double> yaws;
+  std::vector<FlightContact> contacts;
+  int64_t steps = 0;
+  size_t num_triangles = 0;
+
+  ~Impl() {
+    if (world) {
+      for (auto& b : bodies) world->removeRigidBody(b.get());
+      if (mesh_object) world->removeCollisionObject(mesh_object.get());
+    }
+  }
+
+  const btRigidBody& body(int uav) const {
+    DRNSIM_DEMAND(uav >= 0 && uav < static_cast<int>(bodies.size()));
+    return *bodies[static_cast<size_t>(uav)];
+  }
+
+  bool Arrived(int uav) const {
+    const btRigidBody& b = body(uav);
+    const Eigen::Vector3d p = ToEigen(b.getCenterOfMassPosition());
+    const Eigen::Vector3d v = ToEigen(b.getLinearVelocity());
+    return (targets[static_cast<size_t>(uav)] - p).norm() <= params.arrival_tolerance_m &&
+           v.norm() <= params.arrival_speed_mps;
+  }
+
+  // The controller of flight.h for one UAV: applies thrust and drag, updates the yaw.
+  void Control(size_t u) {
+    btRigidBody& b = *bodies[u];
+    const FlightParams& q = params;
+    const Eigen::Vector3d p = ToEigen(b.getCenterOfMassPosition());
+    const Eigen::Vector3d v = ToEigen(b.getLinearVelocity());
+    const Eigen::Vector3d e = targets[u] - p;
+    const double d = e.norm();
+
+    Eigen::Vector3d v_des = Eigen::Vector3d::Zero();
+    if (d > 0) {
+      const double speed = std::min(
+          {q.max_speed_mps, q.position_gain_per_s * d, std::sqrt(2 * q.braking_accel_mps2 * d)});
+      v_des = e * (speed / d);
+    }
+    Eigen::Vector3d a_cmd = q.velocity_gain_per_s * (v_des - v);
+    const double a_norm = a_cmd.norm();
+    if (a_norm > q.max_accel_mps2) a_cmd *= q.max_accel_mps2 / a_norm;
+
+    // Thrust: hover (cancels the world's gravity), the commanded acceleration, drag feed-forward.
+    const Eigen::Vector3d thrust = q.mass_kg * (a_cmd + Eigen::Vector3d(0, 0, q.gravity_mps2)) +
+                                   q.linear_drag_ns_per_m * v_des;
+    const Eigen::Vector3d drag = -q.linear_drag_ns_per_m * v;
+    b.applyCentralForce(ToBt(Eigen::Vector3d(thrust + drag)));
+
+    // Yaw toward the direction of travel, rate-limited; held near the target.
+    const double e_xy = std::hypot(e.x(), e.y());
+    if (e_xy > q.yaw_hold_distance_m) {
+      double& yaw = yaws[u];
+      const double max_turn = q.max_yaw_rate_dps * std::numbers::pi / 180.0 * dt;
+      const double turn = WrapAngle(std::atan2(e.y(), e.x()) - yaw);
+      yaw = WrapAngle(yaw + std::clamp(turn, -max_turn, max_turn));
+    }
+  }
+
+  // Appends the contact points of the step just taken that carried an impulse.
+  void LogContacts(int64_t step) {
+    for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
+      const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(i);
+      const int a = manifold->getBody0()->getUserIndex();
+      const int b = manifold->getBody1()->getUserIndex();
+      // The record's uav is the lower UAV index; the building (−1) is always `other`.
+      const bool a_is_uav = a >= 0 && (b < 0 || a < b);
+      const int uav = a_is_uav ? a : b;
+      const int other = a_is_uav ? b : a;
+      for (int k = 0; k < manifold->getNumContacts(); ++k) {
+        const btManifoldPoint& pt = manifold->getContactPoint(k);
+        if (!(pt.getAppliedImpulse() > 0)) continue;
+        // Bullet's normal points from body 1 (B) toward body 0 (A).
+        const Eigen::Vector3d n_b_to_a = ToEigen(pt.m_normalWorldOnB);
+        FlightContact c;
+        c.step = step;
+        c.uav = uav;
+        c.other = other;
+        c.position_m =
+            0.5 * (ToEigen(pt.getPositionWorldOnA()) + ToEigen(pt.getPositionWorldOnB()));
+        c.normal = a_is_uav ? n_b_to_a : Eigen::Vector3d(-n_b_to_a);
+        c.distance_m = pt.getDistance();
+        c.impulse_ns = pt.getAppliedImpulse();
+        contacts.push_back(c);
+      }
+    }
+  }
+};
+
+FlightWorld::FlightWorld(const scene::TriangleSoup& soup, const FlightParams& params)
+    : impl_(std::make_unique<Impl>()) {
+  params.Validate();
+  soup.CheckInvariants();
+  Impl& m = *impl_;
+  m.params = params;
+  m.dt = params.time_step_s();
+  m.configuration = std::make_unique<btDefaultCollisionConfiguration>();
+  m.dispatcher = std::make_unique<btCollisionDispatcher>(m.configuration.get());
+  m.broadphase = std::make_unique<btDbvtBroadphase>();
+  m.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+  m.world = std::make_unique<btDiscreteDynamicsWorld>(m.dispatcher.get(), m.broadphase.get(),
+                                                      m.solver.get(), m.configuration.get());
+  m.world->setGravity(btVector3(0, 0, static_cast<btScalar>(-params.gravity_mps2)));
+  m.uav_shape = std::make_unique<btSphereShape>(static_cast<btScalar>(params.radius_m));
+  m.contacts.reserve(kReservedContacts);
+  m.num_triangles = soup.num_triangles();
+  if (soup.num_triangles() == 0) return;
+
+  // The same indexed copy of the soup as CollisionWorld builds: triangle i is the soup's i.
+  m.mesh = std::make_unique<btTriangleMesh>(/*use32bitIndices=*/true,
+                                            /*use4componentVertices=*/false);
+  m.mesh->preallocateVertices(static_cast<int>(soup.num_vertices()));
+  m.mesh->preallocateIndices(static_cast<int>(3 * soup.num_triangles()));
+  for (const auto& v : soup.vertices) m.mesh->findOrAddVertex(ToBt(v), false);
+  for (const auto& t : soup.triangles)
+    m.mesh->addTriangleIndices(static_cast<int>(t[0]), static_cast<int>(t[1]),
+                               static_cast<int>(t[2]));
+  m.mesh_shape = std::make_unique<btBvhTriangleMeshShape>(
+      m.mesh.get(), /*useQuantizedAabbCompression=*/true, /*buildBvh=*/true);
+  // Concave contacts give every triangle the mesh's margin (btConvexConcaveCollisionAlgorithm):
+  // 0 keeps the walls where the soup puts them.
+  m.mesh_shape->setMargin(static_cast<btScalar>(kMeshMargin_m));
+
+  m.mesh_object = std::make_unique<btCollisionObject>();
+  m.mesh_object->setCollisionShape(m.mesh_shape.get());
+  btTransform identity;
+  identity.setIdentity();
+  m.mesh_object->setWorldTransform(identity);
+  m.mesh_object->setCollisionFlags(btCollisionObject::CF_STATIC_OBJECT);
+  m.mesh_object->setUserIndex(-1);  // the building
+  // Pairs combine coefficients by product: 1 here makes the UAV's values the pair's.
+  m.mesh_object->setFriction(1);
+  m.mesh_object->setRestitution(1);
+  m.world->addCollisionObject(m.mesh_object.get(), btBroadphaseProxy::StaticFilter,
+                              btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+}
+
+FlightWorld::~FlightWorld() = default;
+
+int FlightWorld::AddUav(const Eigen::Vector3d& position_m, double yaw_rad) {
+  DRNSIM_DEMAND(position_m.allFinite());
+  DRNSIM_DEMAND(std::isfinite(yaw_rad));
+  Impl& m = *impl_;
+  const int index = static_cast<int>(m.bodies.size());
+  const btScalar mass = static_cast<btScalar>(m.params.mass_kg);
+  btVector3 inertia(0, 0, 0);
+  m.uav_shape->calculateLocalInertia(mass, inertia);
+  btRigidBody::btRigidBodyConstructionInfo info(mass, /*motionState=*/nullptr, m.uav_shape.get(),
+                                                inertia);
+  btTransform start;
+  start.setIdentity();  // the body never rotates: identity basis throughout
+  start.setOrigin(ToBt(position_m));
+  info.m_startWorldTransform = start;
+  info.m_friction = static_cast<btScalar>(m.params.friction);
+  info.m_restitution = static_cast<btScalar>(m.params.restitution);
+  info.m_linearDamping = 0;  // drag is the explicit force −c·v
+  info.m_angularDamping = 0;
+  auto body = std::make_unique<btRigidBody>(info);
+  body->setAngularFactor(0);
+  body->setActivationState(DISABLE_DEACTIVATION);  // a hovering UAV must not fall asleep
+  body->setUserIndex(index);
+  m.world->addRigidBody(body.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+  m.bodies.push_back(std::move(body));
+  m.targets.push_back(position_m);
+  m.yaws.push_back(WrapAngle(yaw_rad));
+  return index;
+}
+
+int FlightWorld::num_uavs() const { return static_cast<int>(impl_->bodies.size()); }
+
+void FlightWorld::FlyTo(int uav, const Eigen::Vector3d& target_m) {
+  DRNSIM_DEMAND(uav >= 0 && uav < num_uavs());
+  DRNSIM_DEMAND(target_m.allFinite());
+  impl_->targets[static_cast<size_t>(uav)] = target_m;
+}
+
+Eigen::Vector3d FlightWorld::target_m(int uav) const {
+  DRNSIM_DEMAND(uav >= 0 && uav < num_uavs());
+  return impl_->targets[static_cast<size_t>(uav)];
+}
+
+void FlightWorld::Step() {
+  Impl& m = *impl_;
+  for (size_t u = 0; u < m.bodies.size(); ++u) m.Control(u);
+  // maxSubSteps = 0: exactly one internal step of dt, no time accumulator, and forces cleared.
+  m.world->stepSimulation(static_cast<btScalar>(m.dt), 0, static_cast<btScalar>(m.dt));
+  m.LogContacts(m.steps);
+  ++m.steps;
+}
+
+bool FlightWorld::Arrived(int uav) const { return impl_->Arrived(uav); }
+
+FlightResult FlightWorld::StepUntilArrived() {
+  Impl& m = *impl_;
+  const int n = num_uavs();
+  const auto max_steps =
+      static_cast<int64_t>(std::ceil(m.params.step_timeout_s * m.params.physics_rate_hz - 1e-9));
+  // since[u]: the step (of this call) from which UAV u has been arrived, −1 if it is not.
+  std::vector<int64_t> since(static_cast<size_t>(n), -1);
+  auto update = [&](int64_t k) {
+    bool all = true;
+    for (int u = 0; u < n; ++u) {
+      int64_t& s = since[static_cast<size_t>(u)];
+      if (m.Arrived(u)) {
+        if (s < 0) s = k;
+      } else {
+        s = -1;
+        all = false;
+      }
+    }
+    return all;
+  };
+  int64_t k = 0;
+  bool all = update(0);
+  while (!all && k < max_steps) {
+    Step();
+    ++k;
+    all = update(k);
+  }
+  FlightResult result;
+  result.all_arrived = all;
+  result.steps = k;
+  result.elapsed_s = static_cast<double>(k) * m.dt;
+  result.uavs.resize(static_cast<size_t>(n));
+  for (int u = 0; u < n; ++u) {
+    UavFlightResult& r = result.uavs[static_cast<size_t>(u)];
+    const int64_t s = since[static_cast<size_t>(u)];
+    r.outcome = s >= 0 ? FlightOutcome::kArrived : FlightOutcome::kTimedOut;
+    r.time_s = s >= 0 ? static_cast<double>(s) * m.dt : result.elapsed_s;
+    r.distance_m = (m.targets[static_cast<size_t>(u)] - Position(u)).norm();
+  }
+  return result;
+}
+
+FlightState FlightWorld::State(int uav) const { return {Position(uav), Velocity(uav), Yaw(uav)}; }
+
+Eigen::Vector3d FlightWorld::Position(int uav) const {
+  return ToEigen(impl_->body(uav).getCenterOfMassPosition());
+}
+
+Eigen::Vector3d FlightWorld::Velocity(int uav) const {
+  return ToEigen(impl_->body(uav).getLinearVelocity());
+}
+
+double FlightWorld::Yaw(int uav) const {
+  DRNSIM_DEMAND(uav >= 0 && uav < num_uavs());
+  return impl_->yaws[static_cast<size_t>(uav)];
+}
+
+int64_t FlightWorld::step_count() const { return impl_->steps; }
+
+double FlightWorld::time_s() const { return static_cast<double>(impl_->steps) * impl_->dt; }
+
+const std::vector<FlightContact>& FlightWorld::contacts() const { return impl_->contacts; }
+
+void FlightWorld::ClearContacts() { impl_->contacts.clear(); }
+
+const FlightParams& FlightWorld::params() const { return impl_->params; }
+
+size_t FlightWorld::num_triangles() const { return impl_->num_triangles; }
+
+}  // namespace drnsim::physics

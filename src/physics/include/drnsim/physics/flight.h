@@ -1,0 +1,207 @@
+// Flight mode, dynamics only (docs/flight.md): the UAVs as Bullet rigid bodies flying between
+// cell centres in a btDiscreteDynamicsWorld over the scene's triangle soup (spec §1: every module
+// sees the same building), with real contacts against the walls and between UAVs.
+//
+// Model. Each UAV is a sphere of radius r (the collision sphere of spec §5) and mass m. Gravity is
+// on; every fixed step, the controller below computes a thrust that cancels gravity, follows a
+// velocity set-point toward the commanded target and feeds the drag forward. The body does not
+// rotate (angular factor 0: a sphere's contacts do not depend on its orientation, and a locked
+// rotation makes friction act on the translation alone); its yaw, the radar's heading, is a
+// rate-limited kinematic state kept beside the body.
+//
+// Controller (a cascade, equivalent to PD on position with velocity and acceleration limits):
+//   e = target − p,  d = |e|
+//   v_des = (e / d) · min(v_max, k_p · d, √(2 · a_brake · d))      (0 at d = 0)
+//   a_cmd = k_v · (v_des − v), clamped to |a_cmd| ≤ a_max
+//   F = m · (a_cmd + g ẑ) + c · v_des      (thrust; gravity −m g ẑ and drag −c v act on the body)
+// Linearised (no limit active) this is m ä = m k_v k_p e − (m k_v + c) v, i.e. PD with
+// K_p = m k_v k_p and K_d = m k_v + c; k_v = 4 k_p is critically damped (double pole at −2 k_p).
+// The √ term makes the UAV brake at a_brake from any speed, so a large v_max cannot overshoot.
+// Altitude hold is the z component of the same loop with the target's z (the flight altitude).
+//
+// Bullet details that matter here: the mesh's margin is 0 (as in CollisionWorld, so walls are not
+// thickened); the steps are stepSimulation(dt, 0) (one internal step of exactly dt, no
+// accumulator, no interpolation); Bullet combines the friction and restitution of a pair by
+// product, and the building's are 1, so UAV–building contacts use FlightParams' values and
+// UAV–UAV contacts their squares; bodies never sleep.
+//
+// Determinism: fixed steps, no wall clock, no threads, and the same sequence of Bullet calls
+// give bit-identical trajectories from one run (and one FlightWorld) to the next on one build.
+//
+// Thread safety: none. A FlightWorld is per-run state; build one per thread.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "drnsim/scene/triangle_soup.h"
+
+namespace drnsim::physics {
+
+/// Parameters of the UAV bodies and their controller. Units in the names; defaults are choices
+/// (a small indoor quadrotor in a guard cage), not from the paper.
+struct FlightParams {
+  /// m, the body's mass (kg).
+  double mass_kg = 1.0;
+  /// r, the collision sphere's radius (m); spec §5's 0.2 m.
+  double radius_m = 0.2;
+  /// c, linear air drag: force −c·v on the body (N·s/m). The controller feeds c·v_des forward,
+  /// so at cruise drag is cancelled and in transients it adds damping.
+  double linear_drag_ns_per_m = 0.1;
+  /// a_max, the largest commanded acceleration on top of hover thrust (m/s²): the thrust's
+  /// horizontal authority. Total thrust ≤ m·(g + a_max) + c·v_max.
+  double max_accel_mps2 = 4.0;
+  /// v_max, the largest speed of the velocity set-point (m/s).
+  double max_speed_mps = 1.5;
+  /// a_brake, deceleration the set-point plans for when closing on the target (m/s²); ≤ a_max
+  /// so that the velocity loop has headroom to follow it.
+  double braking_accel_mps2 = 2.0;
+  /// k_p, position gain: the velocity set-point per metre of error (1/s).
+  double position_gain_per_s = 3.0;
+  /// k_v, velocity gain: the commanded acceleration per m/s of velocity error (1/s). 4·k_p is
+  /// critical damping; k_v / physics_rate_hz must stay ≤ 0.5 for the discrete loop.
+  double velocity_gain_per_s = 12.0;
+  /// Physics steps per simulated second (Hz); the step is 1 / physics_rate_hz. A step must move
+  /// a UAV at v_max by at most r / 4, or discrete contacts could miss a thin wall.
+  double physics_rate_hz = 240.0;
+  /// A UAV has arrived when its centre is within this distance of its target (m) …
+  double arrival_tolerance_m = 0.05;
+  /// … and its speed is at most this (m/s).
+  double arrival_speed_mps = 0.05;
+  /// StepUntilArrived gives up after this much simulated time (s).
+  double step_timeout_s = 5.0;
+  /// Largest yaw rate (degrees/s). The yaw turns toward the direction of travel (the horizontal
+  /// direction to the target) at this rate.
+  double max_yaw_rate_dps = 360.0;
+  /// Within this horizontal distance of its target a UAV holds its yaw (m): the direction to a
+  /// target that is nearly reached is noise, and the final yaw is the direction of the move.
+  double yaw_hold_distance_m = 0.1;
+  /// g, gravity's magnitude (m/s², along −z); the controller compensates it.
+  double gravity_mps2 = 9.81;
+  /// Coulomb friction coefficient of a UAV's cage against the building (UAV–UAV: its square).
+  double friction = 0.3;
+  /// Restitution of a UAV against the building, in [0, 1] (UAV–UAV: its square). 0 = a contact
+  /// stops the approach without a bounce.
+  double restitution = 0.0;
+
+  /// The fixed time step 1 / physics_rate_hz (s).
+  double time_step_s() const { return 1.0 / physics_rate_hz; }
+
+  /// Throws InputError naming the key ("flight.mass_kg", …) when a value is out of range: every
+  /// value finite; mass, radius, max_accel, max_speed, braking_accel, gains, rate, tolerance,
+  /// arrival speed, timeout and yaw rate > 0; drag, gravity, friction, yaw_hold_distance ≥ 0;
+  /// restitution in [0, 1]; braking_accel ≤ max_accel; velocity_gain / rate ≤ 0.5;
+  /// max_speed / rate ≤ radius / 4; step_timeout · rate ≤ 1e9 steps.
+  void Validate() const;
+};
+
+/// The state of one UAV.
+struct FlightState {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();    ///< sphere centre
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();  ///< linear velocity
+  double yaw_rad = 0.0;  ///< heading, counter-clockwise from +x, in (−π, π]
+};
+
+/// One contact point that carried an impulse in one physics step.
+struct FlightContact {
+  int64_t step = 0;  ///< index of the physics step (0 = the first since construction)
+  int uav = 0;       ///< the UAV (the lower index of a UAV–UAV pair)
+  int other = -1;    ///< the other UAV (> uav), or -1 for the building
+  /// Midway between the two witness points (metres).
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  /// Unit contact normal, from `other` toward `uav`.
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  /// Signed distance between the surfaces when the step began (m; < 0 = penetration).
+  double distance_m = 0.0;
+  /// btManifoldPoint::getAppliedImpulse, the normal impulse the solver applied (N·s, > 0).
+  double impulse_ns = 0.0;
+};
+
+/// How one UAV's flight ended in StepUntilArrived.
+enum class FlightOutcome {
+  kArrived,   ///< within tolerance of its target and slow when the call returned
+  kTimedOut,  ///< not arrived when step_timeout_s ran out
+};
+
+struct UavFlightResult {
+  FlightOutcome outcome = FlightOutcome::kTimedOut;
+  /// Arrived: simulated time from the call's start to the step from which the UAV stayed
+  /// arrived. Timed out: the whole call's simulated time (s).
+  double time_s = 0.0;
+  /// Distance from the centre to the target when the call returned (m).
+  double distance_m = 0.0;
+};
+
+struct FlightResult {
+  std::vector<UavFlightResult> uavs;  ///< one per UAV, by index
+  bool all_arrived = false;
+  int64_t steps = 0;     ///< physics steps taken by the call
+  double elapsed_s = 0;  ///< steps · time step (s)
+};
+
+/// A Bullet dynamics world: the soup as one static BVH triangle mesh and one rigid sphere per
+/// UAV, flown by the controller described at the top of this file. Non-copyable, non-movable
+/// (Bullet objects point at each other).
+class FlightWorld {
+ public:
+  /// Collision margin of the static mesh (m): 0, so the geometry is not inflated (see
+  /// CollisionWorld::kMeshMargin_m). A sphere's margin is its radius, i.e. the sphere itself.
+  static constexpr double kMeshMargin_m = 0.0;
+
+  /// Builds the world from the soup (copied: the soup need not outlive it). Throws InputError if
+  /// `params` fails Validate(). An empty soup gives a world without a building.
+  FlightWorld(const scene::TriangleSoup& soup, const FlightParams& params);
+  ~FlightWorld();
+  FlightWorld(const FlightWorld&) = delete;
+  FlightWorld& operator=(const FlightWorld&) = delete;
+  FlightWorld(FlightWorld&&) = delete;
+  FlightWorld& operator=(FlightWorld&&) = delete;
+
+  /// Adds a UAV at rest at `position_m` (normally a free cell centre at the flight altitude)
+  /// with heading `yaw_rad`; its target is that position, so it hovers there. Returns its index
+  /// 0..M−1 in order of addition. A sphere placed in penetration is pushed out by the solver.
+  int AddUav(const Eigen::Vector3d& position_m, double yaw_rad = 0.0);
+  int num_uavs() const;
+
+  /// Commands UAV `uav` to fly to `target_m` (a cell centre at the flight altitude) and hover
+  /// there. Takes effect from the next step.
+  void FlyTo(int uav, const Eigen::Vector3d& target_m);
+  Eigen::Vector3d target_m(int uav) const;
+
+  /// Advances one fixed step of FlightParams::time_step_s(): the controller's forces, Bullet's
+  /// step, the yaw update and the contact log.
+  void Step();
+  /// Steps until every UAV has arrived at its target (within arrival_tolerance_m and at most
+  /// arrival_speed_mps, at the same step) or step_timeout_s has passed. Returns at once (0
+  /// steps) if all have arrived already. UAVs never commanded count too: they must hold their
+  /// positions.
+  FlightResult StepUntilArrived();
+  /// Whether UAV `uav` is within tolerance of its target and slow now.
+  bool Arrived(int uav) const;
+
+  FlightState State(int uav) const;
+  Eigen::Vector3d Position(int uav) const;
+  Eigen::Vector3d Velocity(int uav) const;
+  double Yaw(int uav) const;
+
+  /// Physics steps since construction.
+  int64_t step_count() const;
+  /// Simulated time since construction, step_count · time step (s; a product, not a running sum).
+  double time_s() const;
+
+  /// Every contact point that carried an impulse, in step order; within a step by Bullet's
+  /// manifold order (deterministic). Grows while UAVs touch anything; ClearContacts empties it.
+  const std::vector<FlightContact>& contacts() const;
+  void ClearContacts();
+
+  const FlightParams& params() const;
+  size_t num_triangles() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace drnsim::physics
