@@ -15,3 +15,23 @@ add_executable(drnsim_bench_sensing bench_sensing.cc)
 target_link_libraries(drnsim_bench_sensing PRIVATE drnsim::sensing benchmark::benchmark
                       drnsim_warnings)
 target_compile_definitions(drnsim_bench_sensing PRIVATE DRNSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Flight dynamics: FlightWorld team moves, persistent contacts, bare Bullet on the same mesh
+# (docs/performance.md, "Flight dynamics").
+add_executable(drnsim_bench_flight bench_flight.cc)
+target_link_libraries(drnsim_bench_flight PRIVATE drnsim::physics drnsim::grid drnsim::scene
+                      benchmark::benchmark drnsim_warnings)
+target_compile_definitions(drnsim_bench_flight PRIVATE DRNSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Physics: Bullet sweeps on willowgarage, traversability cache and collision world builds per
+# real scene (docs/performance.md, "Physics and traversability").
+add_executable(drnsim_bench_physics bench_physics.cc)
+target_link_libraries(drnsim_bench_physics PRIVATE drnsim::grid drnsim::physics benchmark::benchmark
+                      drnsim_warnings)
+target_compile_definitions(drnsim_bench_physics PRIVATE DRNSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Missions: UAV-steps/s of grid-mode missions (radar noise on/off) and the MAB assignment
+# instant's share of mission time (docs/performance.md, "Mission and assignment benchmarks").
+add_executable(drnsim_bench_mission bench_mission.cc)
+target_link_libraries(drnsim_bench_mission PRIVATE drnsim::mission drnsim::physics drnsim::grid
+                      benchmark::benchmark drnsim_warnings)

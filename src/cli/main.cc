@@ -6,6 +6,7 @@
 
 #include "drnsim/core/error.h"
 #include "drnsim/core/version.h"
+#include "experiment_command.h"
 #include "radar_commands.h"
 #include "run_command.h"
 #include "scene_commands.h"
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   drnsim::cli::AddRunCommand(app);
   drnsim::cli::AddSceneCommands(app);
   drnsim::cli::AddRadarCommands(app);
+  drnsim::cli::AddExperimentCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

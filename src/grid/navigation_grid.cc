@@ -170,13 +170,21 @@ NavigationGrid NavigationGrid::Build(const scene::TriangleSoup& soup, const scen
   g.uav_radius_m_ = uav_radius_m;
   g.origin_m_ = lo;
   g.occupancy_.assign(static_cast<size_t>(g.num_cells()), 0);
+  {
+    double scale = std::max({std::abs(lo.x()), std::abs(lo.y()), std::abs(hi.x()), std::abs(hi.y()),
+                             std::abs(spec.altitude_m) + uav_radius_m});
+    if (has_geometry)
+      scale = std::max({scale, bounds.min.cwiseAbs().maxCoeff(), bounds.max.cwiseAbs().maxCoeff()});
+    // Two float ulps at the scene's largest coordinate (FLT_EPSILON = 2^-23).
+    g.touch_tolerance_m_ = kBoxTriangleTouchTolerance_m + 2.0 * 0x1.0p-23 * scale;
+  }
 
   // ---- cells outside the scene's x–y bounds are occupied (spec §1) ---------------------
   // "Outside" = the cell's rectangle shares at most its border with the soup's x–y bounding
   // box; a cell partly inside is decided by the geometry.
   for (CellId c = 0; c < g.num_cells(); ++c) {
     const scene::Aabb box = g.CellBox(c);
-    const double tol = kBoxTriangleTouchTolerance_m;
+    const double tol = g.touch_tolerance_m_;
     const bool inside = has_geometry && box.min.x() < soup_max.x() - tol &&
                         box.max.x() > soup_min.x() + tol && box.min.y() < soup_max.y() - tol &&
                         box.max.y() > soup_min.y() + tol;
@@ -227,7 +235,7 @@ void NavigationGrid::MarkSurfaces(const scene::TriangleSoup& soup,
         uint8_t& m = occupancy_[static_cast<size_t>(id)];
         if (m) continue;
         const scene::Aabb box = CellBox(id);
-        if (BoxTriangleOverlap(box.min, box.max, a, b, c)) m = 1;
+        if (BoxTriangleOverlap(box.min, box.max, a, b, c, touch_tolerance_m_)) m = 1;
       }
     }
   }

@@ -1,5 +1,7 @@
 #include "drnsim/mapping/occupancy_belief.h"
 
+#include <cstring>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,6 +12,23 @@ namespace drnsim::mapping {
 
 double LogOdds(double p) { return std::log(p / (1.0 - p)); }
 double Probability(double l) { return 1.0 / (1.0 + std::exp(-l)); }
+
+double OccupancyBelief::Entropy(double l) {
+  // Log-odds only take the few values that sums of the two sensor-model steps and the clamp
+  // produce, so the term −b log2 b (eq. 13) is memoised by the value's bits: a hit returns
+  // the very double a miss computes, so results are unchanged, and the exp and log2 per
+  // updated cell disappear from the step loop.
+  uint64_t bits;
+  std::memcpy(&bits, &l, sizeof bits);
+  const size_t slot =
+      static_cast<size_t>((bits * 0x9E3779B97F4A7C15ULL) >> (64 - kEntropyMemoBits));
+  if (entropy_key_[slot] == bits) return entropy_value_[slot];
+  const double p = Probability(l);
+  const double h = -p * std::log2(p);
+  entropy_key_[slot] = bits;
+  entropy_value_[slot] = h;
+  return h;
+}
 
 OccupancyBelief::OccupancyBelief(const grid::NavigationGrid& grid, const scene::RadarParams& radar,
                                  const MappingParams& params)
@@ -113,8 +132,7 @@ ScanUpdate OccupancyBelief::Update(const BeamFootprints& footprints, grid::CellI
       ++num_ever_updated_;
       discovered_[static_cast<size_t>(num_discovered_++)] = static_cast<grid::CellId>(c);
     }
-    const double p = Probability(l);
-    entropy_sum -= p * std::log2(p);
+    entropy_sum += Entropy(l);
   }
 
   const double n_cell = static_cast<double>(g.num_cells());

@@ -62,10 +62,13 @@ void FlightParams::Validate() const {
   if (!(velocity_gain_per_s <= 0.5 * physics_rate_hz))
     Fail("velocity_gain_per_s", velocity_gain_per_s,
          fmt::format("<= physics_rate_hz / 2 = {} 1/s", 0.5 * physics_rate_hz));
-  // Discrete contacts: a step at full speed must stay well inside the sphere.
-  if (!(max_speed_mps / physics_rate_hz <= 0.25 * radius_m))
+  // Contacts are seen kContactLookahead_m ahead; two UAVs closing at v_max each must not cover
+  // more than that in one step, or they may overlap before the solver sees them.
+  if (!(2 * max_speed_mps / physics_rate_hz <= FlightWorld::kContactLookahead_m))
     Fail("physics_rate_hz", physics_rate_hz,
-         fmt::format(">= 4 · max_speed_mps / radius_m = {} Hz", 4 * max_speed_mps / radius_m));
+         fmt::format(">= 2 · max_speed_mps / {} m = {} Hz (Bullet's contact look-ahead)",
+                     FlightWorld::kContactLookahead_m,
+                     2 * max_speed_mps / FlightWorld::kContactLookahead_m));
   RequirePositive("arrival_tolerance_m", arrival_tolerance_m, "m");
   RequirePositive("arrival_speed_mps", arrival_speed_mps, "m/s");
   RequirePositive("step_timeout_s", step_timeout_s, "s");
@@ -195,6 +198,20 @@ FlightWorld::FlightWorld(const scene::TriangleSoup& soup, const FlightParams& pa
   m.dt = params.time_step_s();
   m.configuration = std::make_unique<btDefaultCollisionConfiguration>();
   m.dispatcher = std::make_unique<btCollisionDispatcher>(m.configuration.get());
+  // Contacts are found up to the absolute contact-breaking threshold (kContactLookahead_m) from
+  // touching, not Bullet's relative 0.02 · √3 r ≈ 6.9 mm: two UAVs closing at 2 v_max move 12.5 mm
+  // per step, and a contact found only once they overlap lets them penetrate by up to that.
+  m.dispatcher->setDispatcherFlags(
+      m.dispatcher->getDispatcherFlags() &
+      ~btCollisionDispatcher::CD_USE_RELATIVE_CONTACT_BREAKING_THRESHOLD);
+  // UAV–UAV through GJK (the convex–convex algorithm) instead of btSphereSphereCollisionAlgorithm,
+  // which makes a contact only once the spheres overlap; GJK reports pairs within the threshold,
+  // so the solver sees the gap coming (a speculative contact) and closes it without penetrating.
+  // GJK on two spheres is exact: two points, each with its radius as margin.
+  m.dispatcher->registerCollisionCreateFunc(
+      SPHERE_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE,
+      m.configuration->getCollisionAlgorithmCreateFunc(CONVEX_HULL_SHAPE_PROXYTYPE,
+                                                       CONVEX_HULL_SHAPE_PROXYTYPE));
   m.broadphase = std::make_unique<btDbvtBroadphase>();
   m.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
   m.world = std::make_unique<btDiscreteDynamicsWorld>(m.dispatcher.get(), m.broadphase.get(),
@@ -216,9 +233,13 @@ FlightWorld::FlightWorld(const scene::TriangleSoup& soup, const FlightParams& pa
                                static_cast<int>(t[2]));
   m.mesh_shape = std::make_unique<btBvhTriangleMeshShape>(
       m.mesh.get(), /*useQuantizedAabbCompression=*/true, /*buildBvh=*/true);
-  // Concave contacts give every triangle the mesh's margin (btConvexConcaveCollisionAlgorithm):
-  // 0 keeps the walls where the soup puts them.
-  m.mesh_shape->setMargin(static_cast<btScalar>(kMeshMargin_m));
+  // The margin is the look-ahead of UAV–building contacts, not padding (see kContactLookahead_m):
+  // btConvexTriangleCallback picks the triangles whose boxes meet the sphere's box grown by the
+  // mesh's margin, and btSphereTriangleCollisionAlgorithm then measures the exact distance from
+  // the centre to each triangle, ignoring the triangle's margin. With margin 0 a triangle is seen
+  // only once the sphere touches it (measured: 3.2 mm of penetration at 1.5 m/s).
+  DRNSIM_DEMAND(gContactBreakingThreshold == static_cast<btScalar>(kContactLookahead_m));
+  m.mesh_shape->setMargin(static_cast<btScalar>(kContactLookahead_m));
 
   m.mesh_object = std::make_unique<btCollisionObject>();
   m.mesh_object->setCollisionShape(m.mesh_shape.get());

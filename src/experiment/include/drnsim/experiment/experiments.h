@@ -5,10 +5,13 @@
 #pragma once
 
 #include <array>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "drnsim/mission/mission_config.h"
+#include "drnsim/mission/mission_world.h"
 
 namespace drnsim::experiment {
 
@@ -86,15 +89,35 @@ struct ExperimentOutcome {
   std::vector<CurveOutcome> curves;
 };
 
+/// Grid models and MissionWorlds, built once per distinct input and shared by every curve that
+/// needs them (the radar cache takes seconds; ARCHITECTURE.md, "model vs state").
+class WorldCache {
+ public:
+  std::shared_ptr<const grid::GridModel> Model(const std::string& scene);
+  /// The world of (scene, radar range and noise, mapping settings): the only parts of a
+  /// config that BuildMissionWorld reads besides the UAV count it checks.
+  std::shared_ptr<const mission::MissionWorld> World(const std::string& scene,
+                                                     const mission::MissionConfig& config);
+  size_t num_worlds() const { return worlds_.size(); }
+
+ private:
+  std::map<std::string, std::shared_ptr<const grid::GridModel>> models_;
+  std::map<std::string, std::shared_ptr<const mission::MissionWorld>> worlds_;
+};
+
 /// Runs (or resumes) every curve into options.out_dir/<label>/ and writes experiment.json.
-/// MissionWorlds are built once per distinct (scene, radar, mapping) and shared by curves.
-ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const ExperimentOptions& options);
+/// Worlds come from `cache` (a fresh one when null), so curves share them.
+ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const ExperimentOptions& options,
+                                WorldCache* cache = nullptr);
 
 /// Runs several experiments into options.out_dir/<name>/ (sharing worlds between them) and
 /// writes options.out_dir/experiment.json listing them. An experiment that fails on bad input
-/// does not stop the others; the InputErrors are rethrown together at the end.
+/// does not stop the others: its InputError message goes to `errors`, or, when `errors` is
+/// null, all of them are rethrown together at the end.
 std::vector<ExperimentOutcome> RunExperiments(const std::vector<std::string>& names,
-                                              const ExperimentOptions& options);
+                                              const ExperimentOptions& options,
+                                              std::vector<std::string>* errors = nullptr,
+                                              WorldCache* cache = nullptr);
 
 /// experiment.json: the experiment, its figure and description, and per curve the label,
 /// scene, overrides, directory and plot hints. `outcome` (optional) adds each curve's status.

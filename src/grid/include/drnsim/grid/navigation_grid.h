@@ -122,6 +122,11 @@ class NavigationGrid {
   int height_ = 0;
   double cell_m_ = 0.0;
   double altitude_m_ = 0.0;
+  /// Touching tolerance of this grid (m): kBoxTriangleTouchTolerance_m plus the rounding of
+  /// float vertex coordinates at the scene's scale, so that a face meant to lie on a cell
+  /// boundary (a plan's wall at origin + kΔ) but rounded a fraction of an ulp into the
+  /// neighbour still counts as touching it.
+  double touch_tolerance_m_ = 0.0;
   double uav_radius_m_ = 0.0;
   Eigen::Vector2d origin_m_{0.0, 0.0};
   std::vector<uint8_t> occupancy_;

@@ -4,6 +4,7 @@
 // r_c (eq. 12) and r_m (eq. 13).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -97,6 +98,17 @@ class OccupancyBelief {
 
  private:
   enum Mark : uint8_t { kNone = 0, kFree = 1, kOccupied = 2 };
+  /// −b log2 b of a log-odds value, memoised (see the .cc).
+  double Entropy(double log_odds);
+  static constexpr int kEntropyMemoBits = 7;
+  /// A bit pattern no log-odds can have (a NaN payload), so empty slots never match.
+  static constexpr uint64_t kNoKey = 0x7FF8DEADBEEF0001ULL;
+  std::array<uint64_t, size_t{1} << kEntropyMemoBits> entropy_key_ = [] {
+    std::array<uint64_t, size_t{1} << kEntropyMemoBits> a{};
+    a.fill(kNoKey);
+    return a;
+  }();
+  std::array<double, size_t{1} << kEntropyMemoBits> entropy_value_{};
   void MarkCell(grid::CellId c, Mark m);
 
   const grid::NavigationGrid* grid_;

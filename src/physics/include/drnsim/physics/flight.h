@@ -19,16 +19,21 @@
 // The √ term makes the UAV brake at a_brake from any speed, so a large v_max cannot overshoot.
 // Altitude hold is the z component of the same loop with the target's z (the flight altitude).
 //
-// Bullet details that matter here: the mesh's margin is 0 (as in CollisionWorld, so walls are not
-// thickened); the steps are stepSimulation(dt, 0) (one internal step of exactly dt, no
-// accumulator, no interpolation); Bullet combines the friction and restitution of a pair by
-// product, and the building's are 1, so UAV–building contacts use FlightParams' values and
-// UAV–UAV contacts their squares; bodies never sleep.
+// Bullet details that matter here: contacts are found kContactLookahead_m before touching (the
+// mesh's margin is that look-ahead and, for spheres, does not thicken the walls; UAV–UAV pairs go
+// through GJK), so the solver stops a UAV at the surface instead of pushing it out; the steps are
+// stepSimulation(dt, 0) (one internal step of exactly dt, no accumulator, no interpolation); Bullet
+// combines the friction and restitution of a pair by product, and the building's are 1, so
+// UAV–building contacts use FlightParams' values and UAV–UAV contacts their squares; bodies never
+// sleep.
 //
 // Determinism: fixed steps, no wall clock, no threads, and the same sequence of Bullet calls
 // give bit-identical trajectories from one run (and one FlightWorld) to the next on one build.
 //
-// Thread safety: none. A FlightWorld is per-run state; build one per thread.
+// Thread safety: none. A FlightWorld is per-run state; build one per thread. Separate worlds share
+// no Bullet state they read, but Bullet 3.24 increments the global statistics counter
+// gNumSplitImpulseRecoveries (a plain int, seen in the disassembly) whenever its solver pushes a
+// penetrating contact apart: harmless for the results, yet a data race a thread sanitizer flags.
 #pragma once
 
 #include <Eigen/Core>
@@ -63,8 +68,9 @@ struct FlightParams {
   /// k_v, velocity gain: the commanded acceleration per m/s of velocity error (1/s). 4·k_p is
   /// critical damping; k_v / physics_rate_hz must stay ≤ 0.5 for the discrete loop.
   double velocity_gain_per_s = 12.0;
-  /// Physics steps per simulated second (Hz); the step is 1 / physics_rate_hz. A step must move
-  /// a UAV at v_max by at most r / 4, or discrete contacts could miss a thin wall.
+  /// Physics steps per simulated second (Hz); the step is 1 / physics_rate_hz. Two UAVs closing
+  /// at v_max must not cover more than the contact look-ahead (20 mm) in one step:
+  /// physics_rate_hz ≥ 2 · v_max / 0.02 m (150 Hz for the default v_max).
   double physics_rate_hz = 240.0;
   /// A UAV has arrived when its centre is within this distance of its target (m) …
   double arrival_tolerance_m = 0.05;
@@ -93,7 +99,7 @@ struct FlightParams {
   /// value finite; mass, radius, max_accel, max_speed, braking_accel, gains, rate, tolerance,
   /// arrival speed, timeout and yaw rate > 0; drag, gravity, friction, yaw_hold_distance ≥ 0;
   /// restitution in [0, 1]; braking_accel ≤ max_accel; velocity_gain / rate ≤ 0.5;
-  /// max_speed / rate ≤ radius / 4; step_timeout · rate ≤ 1e9 steps.
+  /// 2 · max_speed / rate ≤ FlightWorld::kContactLookahead_m; step_timeout · rate ≤ 1e9 steps.
   void Validate() const;
 };
 
@@ -146,9 +152,14 @@ struct FlightResult {
 /// (Bullet objects point at each other).
 class FlightWorld {
  public:
-  /// Collision margin of the static mesh (m): 0, so the geometry is not inflated (see
-  /// CollisionWorld::kMeshMargin_m). A sphere's margin is its radius, i.e. the sphere itself.
-  static constexpr double kMeshMargin_m = 0.0;
+  /// How far ahead of touching contacts are found (m): Bullet's contact-breaking threshold
+  /// gContactBreakingThreshold (0.02 m), used as an absolute threshold, and the static mesh's
+  /// collision margin. The margin does not thicken the walls for spheres (Bullet's sphere–triangle
+  /// test measures the exact distance and ignores it); it widens the box that selects candidate
+  /// triangles, so that a UAV's contact with a wall is seen before it touches — a speculative
+  /// contact the solver closes exactly instead of a penetration it pushes back out. A UAV stops
+  /// at exactly r from a wall (float rounding), as CollisionWorld's margin-0 geometry implies.
+  static constexpr double kContactLookahead_m = 0.02;
 
   /// Builds the world from the soup (copied: the soup need not outlive it). Throws InputError if
   /// `params` fails Validate(). An empty soup gives a world without a building.

@@ -1,0 +1,545 @@
+#include "drnsim/experiment/experiments.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "drnsim/core/error.h"
+#include "drnsim/core/io.h"
+#include "drnsim/core/version.h"
+#include "drnsim/experiment/monte_carlo.h"
+#include "drnsim/experiment/result_files.h"
+#include "drnsim/mission/mission_world.h"
+
+namespace drnsim::experiment {
+namespace fs = std::filesystem;
+
+const char* ToString(PlotKind k) {
+  switch (k) {
+    case PlotKind::kTrajectories:
+      return "trajectories";
+    case PlotKind::kQActions:
+      return "q_actions";
+    case PlotKind::kQRight:
+      return "q_right";
+    case PlotKind::kIs:
+      return "is";
+    case PlotKind::kSrBars:
+      return "sr_bars";
+    default:
+      return "sr";
+  }
+}
+
+namespace {
+
+constexpr const char* kSingle = "paper-single";  // MODEL.md §2, Fig. 3
+
+// The cooperation schemes the figures compare (Fig. 2), with the paper's names. "DC" in
+// Figs. 4–12 is DC with BestAbs-Q (Fig. 4 and Fig. 11 captions).
+struct Scheme {
+  const char* key;     // config value (docs/config.md `cooperation`)
+  const char* name;    // legend
+  const char* style;   // Fig. 11 caption: IL dashed, CC dot-dashed, DC continuous
+  const char* figure;  // panel title
+};
+constexpr Scheme kIl{"il", "IL", "dashed", "Independent learning (IL)"};
+constexpr Scheme kCc{"cc", "CC", "dashdot", "Centralized cooperative learning (CC)"};
+constexpr Scheme kDc{"dc_bestabs", "DC", "solid", "Distributed cooperation, BestAbs-Q (DC)"};
+constexpr Scheme kSchemes[] = {kIl, kCc, kDc};
+
+// Numbers as they appear in labels and overrides: 0, 0.3, 1, 7.5, 3.75.
+std::string Num(double v) { return fmt::format("{}", v); }
+
+std::vector<std::string> Mission(const Scheme& s, double xi, int uavs = 2) {
+  return {fmt::format("cooperation={}", s.key), "eta=1", fmt::format("xi={}", Num(xi)),
+          fmt::format("uavs={}", uavs)};
+}
+
+// Figs. 4–9 show one Monte Carlo realisation (Fig. 4 caption), so those curves fix mc_runs.
+std::vector<std::string> OneRun(std::vector<std::string> o) {
+  o.insert(o.begin(), "mc_runs=1");
+  return o;
+}
+
+ExperimentSpec Trajectories(const std::string& name, int fig, double xi) {
+  ExperimentSpec e{name,
+                   fmt::format("Fig. {}", fig),
+                   fmt::format("Trajectories of the last episode (e = N_ep) of one Monte Carlo "
+                               "run over the estimated and true maps, M = 2, eta = 1, xi = {}: "
+                               "IL (top), CC (middle), DC BestAbs-Q (bottom)",
+                               Num(xi)),
+                   PlotKind::kTrajectories,
+                   {}};
+  for (const Scheme& s : kSchemes)
+    e.curves.push_back({s.key, kSingle, OneRun(Mission(s, xi)), {s.figure}, s.name, s.name});
+  return e;
+}
+
+ExperimentSpec QActions(const std::string& name, int fig, double xi) {
+  // Figs. 6–7 show the Q-table of Figs. 4–5 bottom: the same mission, so the same run.
+  return {name,
+          fmt::format("Fig. {}", fig),
+          fmt::format("Q-table of each action (right, left, up, down) for DC BestAbs-Q, one "
+                      "Monte Carlo run, M = 2, eta = 1, xi = {} (the run of Fig. {} bottom)",
+                      Num(xi), fig - 2),
+          PlotKind::kQActions,
+          {{kDc.key, kSingle, OneRun(Mission(kDc, xi)), {kDc.figure}, kDc.name, kDc.name}}};
+}
+
+ExperimentSpec QRight(const std::string& name, int fig, double xi) {
+  ExperimentSpec e{name,
+                   fmt::format("Fig. {}", fig),
+                   fmt::format("Q-table of action right for IL (left), CC (middle) and DC "
+                               "BestAbs-Q (right), one Monte Carlo run, M = 2, eta = 1, xi = {}",
+                               Num(xi)),
+                   PlotKind::kQRight,
+                   {}};
+  for (const Scheme& s : kSchemes)
+    e.curves.push_back({s.key, kSingle, OneRun(Mission(s, xi)), {s.name}, s.name, s.name});
+  return e;
+}
+
+std::string Rr(double rr) { return fmt::format("radar.range_m={}", Num(rr)); }
+const char* RrStyle(double rr) { return rr < 7.5 ? "dashed" : "solid"; }  // Fig. 10 caption
+
+ExperimentSpec Fig10() {
+  ExperimentSpec e{"fig10",
+                   "Fig. 10",
+                   "IS (eq. 28, mean over UAVs) vs time over the first two episodes, M = 2, "
+                   "eta = 1; left: CC with xi in {0, 0.3, 1}; right: xi = 0.3 with IL / CC / "
+                   "DC BestAbs-Q; solid RR = 7.5 m, dashed RR = 3.75 m",
+                   PlotKind::kIs,
+                   {}};
+  const std::string left = "CC, different xi", right = "xi = 0.3, different cooperation";
+  for (double rr : {7.5, 3.75}) {
+    const std::string rr_text = fmt::format("RR {} m", Num(rr));
+    for (double xi : {0.0, 0.3, 1.0}) {
+      auto o = Mission(kCc, xi);
+      o.push_back(Rr(rr));
+      CurveSpec c{fmt::format("cc_xi{}_rr{}", Num(xi), Num(rr)),
+                  kSingle,
+                  o,
+                  {left},
+                  fmt::format("xi = {}", Num(xi)),
+                  fmt::format("CC, xi = {}, {}", Num(xi), rr_text),
+                  RrStyle(rr)};
+      if (xi == 0.3) c.panels.push_back(right);  // the CC curve of the right panel too
+      e.curves.push_back(c);
+    }
+    for (const Scheme& s : {kIl, kDc}) {
+      auto o = Mission(s, 0.3);
+      o.push_back(Rr(rr));
+      e.curves.push_back({fmt::format("{}_xi0.3_rr{}", s.key, Num(rr)),
+                          kSingle,
+                          o,
+                          {right},
+                          s.name,
+                          fmt::format("{}, xi = 0.3, {}", s.name, rr_text),
+                          RrStyle(rr)});
+    }
+  }
+  return e;
+}
+
+ExperimentSpec Fig11() {
+  ExperimentSpec e{"fig11",
+                   "Fig. 11",
+                   "SR vs episode (cumulative, eq. 26, 95 % band), M = 2, eta = 1, xi = 0.3: "
+                   "IL dashed, CC dot-dashed, DC BestAbs-Q solid",
+                   PlotKind::kSr,
+                   {}};
+  for (const Scheme& s : kSchemes)
+    e.curves.push_back(
+        {s.key, kSingle, Mission(s, 0.3), {"M = 2, xi = 0.3"}, s.name, s.name, s.style});
+  return e;
+}
+
+ExperimentSpec Fig12() {
+  ExperimentSpec e{"fig12",
+                   "Fig. 12",
+                   "SR vs episode, M = 2, eta = 1, xi in {0, 0.3, 1} x IL / CC / DC BestAbs-Q; "
+                   "RR = 7.5 m (top) and 3.75 m (bottom)",
+                   PlotKind::kSr,
+                   {}};
+  for (double rr : {7.5, 3.75})
+    for (double xi : {0.0, 0.3, 1.0})
+      for (const Scheme& s : kSchemes) {
+        auto o = Mission(s, xi);
+        o.push_back(Rr(rr));
+        e.curves.push_back({fmt::format("rr{}_xi{}_{}", Num(rr), Num(xi), s.key),
+                            kSingle,
+                            o,
+                            {fmt::format("RR = {} m", Num(rr))},
+                            fmt::format("xi = {}", Num(xi)),
+                            fmt::format("xi = {}, {}", Num(xi), s.name),
+                            s.style});
+      }
+  return e;
+}
+
+ExperimentSpec Fig13() {
+  ExperimentSpec e{"fig13",
+                   "Fig. 13",
+                   "SR vs episode for the DC schemes MaxQ (eq. 15), BestAbs-Q (eq. 16) and "
+                   "Avg-Q (eq. 17), eta = 1, xi = 0.3; solid M = 2, dashed M = 4",
+                   PlotKind::kSr,
+                   {}};
+  const std::pair<const char*, const char*> dc[] = {
+      {"dc_maxq", "MaxQ"}, {"dc_bestabs", "BestAbs-Q"}, {"dc_avg", "Avg-Q"}};
+  for (int m : {2, 4})
+    for (const auto& [key, label] : dc)
+      e.curves.push_back({fmt::format("m{}_{}", m, key),
+                          kSingle,
+                          Mission(Scheme{key, label, "", ""}, 0.3, m),
+                          {"DC, xi = 0.3"},
+                          label,
+                          fmt::format("{}, M = {}", label, m),
+                          m == 2 ? "solid" : "dashed"});
+  return e;
+}
+
+ExperimentSpec Fig14() {
+  // The assignment strategies of §6 on the three two-target configurations; the radar range
+  // is the paper's default (MODEL.md §8 [choice]: the paper does not say).
+  ExperimentSpec e{"fig14",
+                   "Fig. 14",
+                   "Final SR per task assignment strategy (MAB-UCB, max-RSSI, random) and "
+                   "geometric configuration (paper-multi-1/2/3), M = 2, T = 2, DC BestAbs-Q, "
+                   "eta = 1, xi = 0.3, RR = 7.5 m",
+                   PlotKind::kSrBars,
+                   {}};
+  const std::pair<const char*, const char*> strategies[] = {
+      {"mab", "MAB"}, {"max_rssi", "max-RSSI"}, {"random", "Random"}};
+  for (int config = 1; config <= 3; ++config)
+    for (const auto& [key, label] : strategies) {
+      auto o = Mission(kDc, 0.3);
+      o.push_back(Rr(7.5));
+      o.push_back(fmt::format("assignment={}", key));
+      e.curves.push_back({fmt::format("config{}_{}", config, key),
+                          fmt::format("paper-multi-{}", config),
+                          o,
+                          {fmt::format("Config. #{}", config)},
+                          label,
+                          fmt::format("{}, config. #{}", label, config)});
+    }
+  return e;
+}
+
+std::vector<ExperimentSpec> AllExperiments() {
+  return {Trajectories("fig4", 4, 0.0),
+          Trajectories("fig5", 5, 0.3),
+          QActions("fig6", 6, 0.0),
+          QActions("fig7", 7, 0.3),
+          QRight("fig8", 8, 0.0),
+          QRight("fig9", 9, 0.3),
+          Fig10(),
+          Fig11(),
+          Fig12(),
+          Fig13(),
+          Fig14()};
+}
+
+}  // namespace
+
+std::shared_ptr<const grid::GridModel> WorldCache::Model(const std::string& scene) {
+  auto& m = models_[scene];
+  if (!m) m = grid::GridModel::Load(scene);
+  return m;
+}
+
+std::shared_ptr<const mission::MissionWorld> WorldCache::World(
+    const std::string& scene, const mission::MissionConfig& config) {
+  auto model = Model(scene);
+  // The tail of the resolved config from `radar:` holds exactly the radar and mapping
+  // settings (MissionConfigYaml); a key added after them only makes the key finer, never wrong.
+  const std::string yaml = mission::MissionConfigYaml(config, scene);
+  const size_t radar = yaml.find("\nradar:");
+  DRNSIM_DEMAND(radar != std::string::npos);
+  const std::string key = scene + "\n" + yaml.substr(radar);
+  auto& w = worlds_[key];
+  // BuildMissionWorld also checks the UAV count against the scene's starts: let it, for any M.
+  if (!w || static_cast<int>(model->uav_starts().size()) < config.uavs)
+    w = mission::BuildMissionWorld(model, config);
+  return w;
+}
+
+namespace {
+
+bool HasRunRecords(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir / "runs", ec)) return false;
+  for (const auto& f : fs::directory_iterator(dir / "runs", ec))
+    if (f.path().extension() == ".json") return true;
+  return false;
+}
+
+// A curve is finished when its summary.json exists, its config.yaml is the one this run would
+// write, and every run record carries that config's hash (so a stale summary never counts).
+bool CurveFinished(const fs::path& dir, const std::string& config_yaml, int mc_runs) {
+  if (!fs::exists(dir / "summary.json") || !fs::exists(dir / "config.yaml")) return false;
+  if (ReadFile((dir / "config.yaml").string()) != config_yaml) return false;
+  const std::string hash = ConfigHash(config_yaml);
+  for (int r = 0; r < mc_runs; ++r) {
+    const fs::path p = dir / "runs" / fmt::format("run_{:05d}.json", r);
+    if (!fs::exists(p)) return false;
+    try {
+      RunResultFromJson(ReadFile(p.string()), p.string(), hash);
+    } catch (const InputError&) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void ReadSummary(const fs::path& dir, CurveOutcome& out) {
+  const std::string path = (dir / "summary.json").string();
+  try {
+    auto j = nlohmann::json::parse(ReadFile(path));
+    auto last = [&](const char* key) {
+      const auto& v = j.at(key);
+      return v.empty() ? 0.0 : v.back().get<double>();
+    };
+    out.sr_final = last("sr_by_episode");
+    out.sr_final_lo = last("sr_by_episode_lo");
+    out.sr_final_hi = last("sr_by_episode_hi");
+    out.sr_per_episode_final = last("sr_per_episode_by_episode");
+    out.wall_s = j.at("wall_s").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    ThrowInputError(path, 0, "", fmt::format("a damaged summary ({})", e.what()),
+                    "a summary.json written by drnsim (delete it to rerun the curve)");
+  }
+}
+
+ExperimentOutcome RunWith(const ExperimentSpec& spec, const ExperimentOptions& options,
+                          WorldCache& cache) {
+  DRNSIM_DEMAND(!options.out_dir.empty());
+  ValidateExperiment(spec, options);
+  ExperimentOutcome outcome{spec.name, options.out_dir, {}};
+  std::vector<mission::MissionConfig> configs;
+  for (const auto& c : spec.curves) {
+    configs.push_back(CurveConfig(spec, c, options));
+    CurveOutcome co;
+    co.label = c.label;
+    co.dir = (fs::path(options.out_dir) / c.label).string();
+    auto model = cache.Model(c.scene);
+    for (const auto& t : model->targets()) {
+      Eigen::Vector2i xy = model->grid().Coords(t.cell);
+      co.targets.push_back({xy.x(), xy.y()});
+    }
+    outcome.curves.push_back(co);
+  }
+  // Refuse before writing anything: a fresh run must not mix with old records, and a resume
+  // must not overwrite the config.yaml of a curve that holds another config's runs.
+  for (size_t i = 0; i < spec.curves.size(); ++i) {
+    const fs::path d = outcome.curves[i].dir;
+    if (!HasRunRecords(d)) continue;
+    if (!options.resume)
+      ThrowInputError(d.string(), 0, "--out",
+                      fmt::format("a curve directory of experiment {} that already holds run "
+                                  "records",
+                                  spec.name),
+                      "--resume to continue it, or a new --out");
+    const std::string yaml = mission::MissionConfigYaml(configs[i], spec.curves[i].scene);
+    if (fs::exists(d / "config.yaml") && ReadFile((d / "config.yaml").string()) != yaml)
+      ThrowInputError((d / "config.yaml").string(), 0, "--resume",
+                      fmt::format("the runs of another config (experiment {}, curve {})", spec.name,
+                                  spec.curves[i].label),
+                      "the settings of the interrupted run, or a new --out");
+  }
+  const fs::path json = fs::path(options.out_dir) / "experiment.json";
+  WriteFileAtomic(json.string(), ExperimentJson(spec, options, &outcome));
+
+  for (size_t i = 0; i < spec.curves.size(); ++i) {
+    const CurveSpec& curve = spec.curves[i];
+    const mission::MissionConfig& config = configs[i];
+    CurveOutcome& co = outcome.curves[i];
+    const std::string yaml = mission::MissionConfigYaml(config, curve.scene);
+    if (options.resume && CurveFinished(co.dir, yaml, config.mc_runs)) {
+      ReadSummary(co.dir, co);
+      co.skipped = true;
+      co.status = "skipped";
+      if (options.progress)
+        fmt::print(stderr, "[{} {}/{}] {}: finished before, skipped\n", spec.name, i + 1,
+                   spec.curves.size(), curve.label);
+      continue;
+    }
+    if (options.progress)
+      fmt::print(stderr, "[{} {}/{}] {}: {} {}\n", spec.name, i + 1, spec.curves.size(),
+                 curve.label, curve.scene, fmt::join(CurveOverrides(curve, options), " "));
+    try {
+      auto world = cache.World(curve.scene, config);
+      MonteCarloOptions opt;
+      opt.out_dir = co.dir;
+      opt.resume = options.resume;
+      opt.threads = options.threads;
+      opt.progress = options.progress;
+      opt.scene_name = curve.scene;
+      MonteCarloResult mc = RunMonteCarlo(*world, config, opt);
+      WriteMonteCarloOutputs(co.dir, *world, config, mc, curve.scene);
+      co.runs_resumed = mc.runs_resumed;
+      co.wall_s = mc.wall_s;
+      if (!mc.sr.cumulative.empty()) {
+        co.sr_final = mc.sr.cumulative.back().mean;
+        co.sr_final_lo = mc.sr.cumulative.back().lo;
+        co.sr_final_hi = mc.sr.cumulative.back().hi;
+        co.sr_per_episode_final = mc.sr.per_episode.back().mean;
+      }
+      co.status = "done";
+    } catch (const InputError& e) {
+      throw InputError(
+          fmt::format("experiment {}, curve {}: {}", spec.name, curve.label, e.what()));
+    }
+    WriteFileAtomic(json.string(), ExperimentJson(spec, options, &outcome));
+  }
+  WriteFileAtomic(json.string(), ExperimentJson(spec, options, &outcome));
+  return outcome;
+}
+
+}  // namespace
+
+std::vector<std::string> ExperimentNames() {
+  std::vector<std::string> names;
+  for (const auto& e : AllExperiments()) names.push_back(e.name);
+  return names;
+}
+
+ExperimentSpec GetExperiment(const std::string& name) {
+  for (auto& e : AllExperiments())
+    if (e.name == name) return e;
+  ThrowInputError("experiment", 0, "NAME", fmt::format("'{}'", name),
+                  fmt::format("one of: {}, all", fmt::join(ExperimentNames(), ", ")));
+}
+
+std::vector<std::string> CurveOverrides(const CurveSpec& curve, const ExperimentOptions& options) {
+  // mc_runs first so that a curve that fixes it (Figs. 4–9: one run) wins over --mc, and the
+  // user's --set last so that it wins over everything.
+  std::vector<std::string> o{fmt::format("mc_runs={}", options.mc_runs)};
+  o.insert(o.end(), curve.overrides.begin(), curve.overrides.end());
+  o.insert(o.end(), options.sets.begin(), options.sets.end());
+  return o;
+}
+
+mission::MissionConfig CurveConfig(const ExperimentSpec& spec, const CurveSpec& curve,
+                                   const ExperimentOptions& options) {
+  try {
+    mission::MissionConfig c = mission::LoadMissionConfig("", CurveOverrides(curve, options));
+    c.threads = options.threads;  // not part of the resolved config: results never depend on it
+    return c;
+  } catch (const InputError& e) {
+    std::string msg = e.what();
+    // A key of the experiment's own definition that the mission rejects as unknown is a
+    // feature this build lacks, not a typo of the user's: say which.
+    for (const auto& o : curve.overrides) {
+      const std::string key = o.substr(0, o.find('='));
+      if (msg.find(fmt::format("key '{}': got an unknown key", key)) != std::string::npos)
+        msg += fmt::format(
+            " — {} needs the config key '{}', which this build's mission does not support yet",
+            spec.name, key);
+    }
+    throw InputError(fmt::format("experiment {}, curve {}: {}", spec.name, curve.label, msg));
+  }
+}
+
+void ValidateExperiment(const ExperimentSpec& spec, const ExperimentOptions& options) {
+  for (const auto& c : spec.curves) CurveConfig(spec, c, options);
+}
+
+ExperimentOutcome RunExperiment(const ExperimentSpec& spec, const ExperimentOptions& options,
+                                WorldCache* cache) {
+  WorldCache own;
+  return RunWith(spec, options, cache ? *cache : own);
+}
+
+std::vector<ExperimentOutcome> RunExperiments(const std::vector<std::string>& names,
+                                              const ExperimentOptions& options,
+                                              std::vector<std::string>* errors_out,
+                                              WorldCache* shared_cache) {
+  DRNSIM_DEMAND(!options.out_dir.empty());
+  WorldCache own;
+  WorldCache& cache = shared_cache ? *shared_cache : own;
+  std::vector<ExperimentOutcome> outcomes;
+  std::vector<std::string> errors;
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& name : names) {
+    ExperimentSpec spec = GetExperiment(name);
+    list.push_back({{"experiment", spec.name}, {"figure", spec.figure}, {"directory", spec.name}});
+  }
+  nlohmann::json top{{"drnsim_version", Version()}, {"experiments", list}};
+  WriteFileAtomic((fs::path(options.out_dir) / "experiment.json").string(), top.dump(2) + "\n");
+  for (const auto& name : names) {
+    ExperimentOptions o = options;
+    o.out_dir = (fs::path(options.out_dir) / name).string();
+    try {
+      outcomes.push_back(RunWith(GetExperiment(name), o, cache));
+    } catch (const InputError& e) {
+      if (options.progress) fmt::print(stderr, "drnsim: error: {}\n", e.what());
+      errors.push_back(e.what());
+    }
+  }
+  if (errors_out)
+    *errors_out = errors;
+  else if (!errors.empty())
+    throw InputError(fmt::format("{}", fmt::join(errors, "; ")));
+  return outcomes;
+}
+
+std::string ExperimentJson(const ExperimentSpec& spec, const ExperimentOptions& options,
+                           const ExperimentOutcome* outcome) {
+  nlohmann::json j;
+  j["drnsim_version"] = Version();
+  j["experiment"] = spec.name;
+  j["figure"] = spec.figure;
+  j["description"] = spec.description;
+  j["plot"] = ToString(spec.plot);
+  j["mc_runs"] = options.mc_runs;
+  j["sets"] = options.sets;
+  nlohmann::json curves = nlohmann::json::array();
+  bool finished = outcome != nullptr;
+  for (size_t i = 0; i < spec.curves.size(); ++i) {
+    const CurveSpec& c = spec.curves[i];
+    nlohmann::json cj{
+        {"label", c.label},         {"scene", c.scene},
+        {"overrides", c.overrides}, {"effective_overrides", CurveOverrides(c, options)},
+        {"directory", c.label},     {"panels", c.panels},
+        {"series", c.series},       {"legend", c.legend},
+        {"style", c.style}};
+    if (outcome && i < outcome->curves.size()) {
+      const CurveOutcome& co = outcome->curves[i];
+      cj["status"] = co.status;
+      cj["targets"] = co.targets;
+      if (co.status == "pending") finished = false;
+      if (co.status != "pending") {
+        cj["sr_final"] = co.sr_final;
+        cj["sr_final_lo"] = co.sr_final_lo;
+        cj["sr_final_hi"] = co.sr_final_hi;
+        cj["sr_per_episode_final"] = co.sr_per_episode_final;
+        cj["runs_resumed"] = co.runs_resumed;
+        cj["wall_s"] = co.wall_s;
+      }
+    }
+    curves.push_back(cj);
+  }
+  j["curves"] = curves;
+  j["status"] = !outcome ? "defined" : finished ? "finished" : "running";
+  return j.dump(2) + "\n";
+}
+
+std::string ExperimentTable(const ExperimentOutcome& outcome) {
+  size_t w = 5;
+  for (const auto& c : outcome.curves) w = std::max(w, c.label.size());
+  std::string out =
+      fmt::format("{} ({})\n{:<{}}  {:>8}  {:>26}  {:>9}  {:>8}\n", outcome.name, outcome.dir,
+                  "curve", w, "status", "SR cumulative [95% CI]", "SR per ep", "wall s");
+  for (const auto& c : outcome.curves)
+    out += fmt::format("{:<{}}  {:>8}  {:>8.3f} [{:.3f}, {:.3f}]  {:>9.3f}  {:>8.1f}\n", c.label, w,
+                       c.status, c.sr_final, c.sr_final_lo, c.sr_final_hi, c.sr_per_episode_final,
+                       c.wall_s);
+  return out;
+}
+
+}  // namespace drnsim::experiment

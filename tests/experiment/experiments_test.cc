@@ -1,0 +1,387 @@
+// The paper's experiments (MODEL.md §8): every definition resolves to configs the mission
+// accepts, experiment.json lists the curves, an end-to-end run at a tiny setting writes
+// consistent results, resume skips finished curves and continues partial ones, and
+// tools/plot draws the figures.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "drnsim/core/error.h"
+#include "drnsim/core/io.h"
+#include "drnsim/experiment/experiments.h"
+#include "test_support.h"
+
+namespace drnsim::experiment {
+namespace {
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+// The tiny setting of every end-to-end test: 2 runs of 3 episodes × 20 steps.
+ExperimentOptions Tiny(const std::string& dir) {
+  ExperimentOptions o;
+  o.out_dir = dir;
+  o.mc_runs = 2;
+  o.threads = 2;
+  o.sets = {"episodes=3", "steps=20"};
+  return o;
+}
+
+std::string InputErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Whether this build's mission knows the config key fig14 needs (spec §6).
+bool MissionKnowsAssignment() {
+  return InputErrorOf([] { mission::LoadMissionConfig("", {"assignment=mab"}); }).empty();
+}
+
+std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(ReadFile(path));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+nlohmann::json ReadJson(const std::string& path) { return nlohmann::json::parse(ReadFile(path)); }
+
+TEST(Experiments, NamesAreThoseOfTheSpec) {
+  EXPECT_EQ(ExperimentNames(),
+            (std::vector<std::string>{"fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10",
+                                      "fig11", "fig12", "fig13", "fig14"}));
+  EXPECT_THAT(InputErrorOf([] { GetExperiment("fig99"); }), HasSubstr("fig14, all"));
+}
+
+TEST(Experiments, EveryCurveResolvesToAConfigTheMissionAccepts) {
+  const bool assignment = MissionKnowsAssignment();
+  ExperimentOptions opt;
+  opt.mc_runs = 7;
+  for (const auto& name : ExperimentNames()) {
+    SCOPED_TRACE(name);
+    ExperimentSpec e = GetExperiment(name);
+    EXPECT_EQ(e.name, name);
+    ASSERT_FALSE(e.curves.empty());
+    std::set<std::string> labels;
+    for (const auto& c : e.curves) {
+      SCOPED_TRACE(c.label);
+      EXPECT_TRUE(labels.insert(c.label).second) << "duplicate label";
+      EXPECT_EQ(c.label.find('/'), std::string::npos);
+      EXPECT_FALSE(c.panels.empty());
+      EXPECT_FALSE(c.series.empty());
+      EXPECT_THAT((std::vector<std::string>{"solid", "dashed", "dashdot", "dotted"}),
+                  ::testing::Contains(c.style));
+      if (name == "fig14" && !assignment) continue;  // checked below
+      mission::MissionConfig cfg = CurveConfig(e, c, opt);
+      EXPECT_DOUBLE_EQ(cfg.reward.eta, 1.0);
+      EXPECT_EQ(cfg.reward.xi1, cfg.reward.xi2);
+      // Figs. 4–9 are one Monte Carlo run (Fig. 4 caption); the others take --mc.
+      const bool one_run = e.plot == PlotKind::kTrajectories || e.plot == PlotKind::kQActions ||
+                           e.plot == PlotKind::kQRight;
+      EXPECT_EQ(cfg.mc_runs, one_run ? 1 : 7);
+    }
+  }
+}
+
+TEST(Experiments, TheSettingsOfSection8) {
+  ExperimentOptions opt;
+  auto configs = [&](const std::string& name) {
+    ExperimentSpec e = GetExperiment(name);
+    std::map<std::string, mission::MissionConfig> out;
+    for (const auto& c : e.curves)
+      if (name != "fig14" || MissionKnowsAssignment()) out.emplace(c.label, CurveConfig(e, c, opt));
+    return out;
+  };
+  using learning::CooperationScheme;
+  auto f4 = configs("fig4"), f5 = configs("fig5");
+  ASSERT_EQ(f4.size(), 3u);
+  EXPECT_EQ(f4.at("il").cooperation.scheme, CooperationScheme::kIndependent);
+  EXPECT_EQ(f4.at("dc_bestabs").cooperation.scheme, CooperationScheme::kBestAbs);
+  EXPECT_DOUBLE_EQ(f4.at("cc").reward.xi1, 0.0);
+  EXPECT_DOUBLE_EQ(f5.at("cc").reward.xi1, 0.3);
+  EXPECT_EQ(configs("fig6").size(), 1u);
+  EXPECT_EQ(configs("fig9").size(), 3u);
+
+  auto f10 = configs("fig10");
+  EXPECT_EQ(f10.size(), 10u);
+  EXPECT_DOUBLE_EQ(f10.at("cc_xi1_rr3.75").radar_range_m, 3.75);
+  EXPECT_DOUBLE_EQ(f10.at("cc_xi1_rr3.75").reward.xi1, 1.0);
+  EXPECT_DOUBLE_EQ(f10.at("il_xi0.3_rr7.5").radar_range_m, 7.5);
+
+  auto f12 = configs("fig12");
+  EXPECT_EQ(f12.size(), 18u);
+  EXPECT_DOUBLE_EQ(f12.at("rr3.75_xi0_il").radar_range_m, 3.75);
+  EXPECT_EQ(f12.at("rr7.5_xi1_cc").cooperation.scheme, CooperationScheme::kCentralized);
+
+  auto f13 = configs("fig13");
+  EXPECT_EQ(f13.size(), 6u);
+  EXPECT_EQ(f13.at("m4_dc_avg").uavs, 4);
+  EXPECT_EQ(f13.at("m2_dc_maxq").uavs, 2);
+  EXPECT_EQ(f13.at("m2_dc_maxq").cooperation.scheme, CooperationScheme::kMaxQ);
+  EXPECT_EQ(f13.at("m4_dc_avg").cooperation.scheme, CooperationScheme::kAvgQ);
+
+  ExperimentSpec f14 = GetExperiment("fig14");
+  EXPECT_EQ(f14.curves.size(), 9u);
+  EXPECT_EQ(f14.curves.front().scene, "paper-multi-1");
+  EXPECT_EQ(f14.curves.back().scene, "paper-multi-3");
+}
+
+TEST(Experiments, Fig14NeedsTheAssignmentKey) {
+  ExperimentSpec e = GetExperiment("fig14");
+  ExperimentOptions opt;
+  if (!MissionKnowsAssignment()) {
+    // Until the mission has `assignment`, fig14 stops before any work with a clear message.
+    std::string msg = InputErrorOf([&] { ValidateExperiment(e, opt); });
+    EXPECT_THAT(msg, HasSubstr("experiment fig14, curve config1_mab"));
+    EXPECT_THAT(msg, HasSubstr("needs the config key 'assignment'"));
+    ExperimentOptions run = opt;
+    run.out_dir = test::TempDir();
+    EXPECT_THAT(InputErrorOf([&] { RunExperiment(e, run); }), HasSubstr("'assignment'"));
+    EXPECT_FALSE(fs::exists(fs::path(run.out_dir) / "experiment.json"));
+    return;
+  }
+  std::map<std::string, mission::Assignment> want{{"mab", mission::Assignment::kMab},
+                                                  {"max_rssi", mission::Assignment::kMaxRssi},
+                                                  {"random", mission::Assignment::kRandom}};
+  for (const auto& c : e.curves) {
+    SCOPED_TRACE(c.label);
+    mission::MissionConfig cfg = CurveConfig(e, c, opt);
+    EXPECT_EQ(cfg.cooperation.scheme, learning::CooperationScheme::kBestAbs);
+    EXPECT_DOUBLE_EQ(cfg.radar_range_m, 7.5);
+    EXPECT_EQ(cfg.assignment, want.at(c.label.substr(c.label.find('_') + 1)));
+  }
+}
+
+TEST(Experiments, AnUnknownKeyOfADefinitionIsNamedAsMissing) {
+  ExperimentSpec e{"fake",
+                   "Fig. 0",
+                   "",
+                   PlotKind::kSr,
+                   {{"c", "paper-single", {"no_such_key=1"}, {"p"}, "s", "s"}}};
+  ExperimentOptions opt;
+  std::string msg = InputErrorOf([&] { ValidateExperiment(e, opt); });
+  EXPECT_THAT(msg, HasSubstr("experiment fake, curve c"));
+  EXPECT_THAT(msg, HasSubstr("needs the config key 'no_such_key'"));
+  // A bad --set of the user's is reported with the curve, without the "missing key" hint.
+  e.curves[0].overrides.clear();
+  opt.sets = {"xi=-1"};
+  msg = InputErrorOf([&] { ValidateExperiment(e, opt); });
+  EXPECT_THAT(msg, HasSubstr("curve c"));
+  EXPECT_THAT(msg, HasSubstr("xi"));
+  EXPECT_THAT(msg, ::testing::Not(HasSubstr("needs the config key")));
+}
+
+TEST(Experiments, OverridesOrderMcThenCurveThenUser) {
+  ExperimentSpec e = GetExperiment("fig4");
+  ExperimentOptions opt;
+  opt.mc_runs = 9;
+  opt.sets = {"xi=0.5"};
+  auto o = CurveOverrides(e.curves[0], opt);
+  ASSERT_GE(o.size(), 3u);
+  EXPECT_EQ(o.front(), "mc_runs=9");
+  EXPECT_EQ(o.back(), "xi=0.5");
+  mission::MissionConfig c = CurveConfig(e, e.curves[0], opt);
+  EXPECT_EQ(c.mc_runs, 1);  // the curve fixes one run
+  EXPECT_DOUBLE_EQ(c.reward.xi1, 0.5);
+  opt.sets = {"mc_runs=3"};
+  EXPECT_EQ(CurveConfig(e, e.curves[0], opt).mc_runs, 3);  // the user's --set wins
+}
+
+TEST(Experiments, ExperimentJsonListsTheCurves) {
+  ExperimentSpec e = GetExperiment("fig12");
+  ExperimentOptions opt;
+  opt.sets = {"episodes=5"};
+  auto j = nlohmann::json::parse(ExperimentJson(e, opt));
+  EXPECT_EQ(j["experiment"], "fig12");
+  EXPECT_EQ(j["figure"], "Fig. 12");
+  EXPECT_EQ(j["plot"], "sr");
+  EXPECT_FALSE(j["description"].get<std::string>().empty());
+  ASSERT_EQ(j["curves"].size(), e.curves.size());
+  for (size_t i = 0; i < e.curves.size(); ++i) {
+    const auto& c = j["curves"][i];
+    EXPECT_EQ(c["label"], e.curves[i].label);
+    EXPECT_EQ(c["directory"], e.curves[i].label);
+    EXPECT_EQ(c["scene"], e.curves[i].scene);
+    EXPECT_EQ(c["overrides"].get<std::vector<std::string>>(), e.curves[i].overrides);
+    EXPECT_EQ(c["effective_overrides"].get<std::vector<std::string>>(),
+              CurveOverrides(e.curves[i], opt));
+    EXPECT_EQ(c["panels"].get<std::vector<std::string>>(), e.curves[i].panels);
+  }
+}
+
+// Checks one finished curve directory of the tiny setting.
+void ExpectConsistentCurve(const fs::path& d, int runs, int episodes, int steps) {
+  SCOPED_TRACE(d.string());
+  for (const char* f : {"config.yaml", "sr.csv", "is.csv", "summary.json", "trajectories.csv",
+                        "ground_truth.pgm", "belief_team.pgm"})
+    EXPECT_TRUE(fs::exists(d / f)) << f;
+  auto sr = ReadCsv((d / "sr.csv").string());
+  ASSERT_EQ(sr.size(), static_cast<size_t>(episodes) + 1);  // header + one row per episode
+  EXPECT_EQ(sr[0][0], "episode");
+  EXPECT_EQ(sr[0][1], "sr_cumulative");
+  auto summary = ReadJson((d / "summary.json").string());
+  auto by_episode = summary["sr_by_episode"].get<std::vector<double>>();
+  ASSERT_EQ(by_episode.size(), static_cast<size_t>(episodes));
+  for (int e = 1; e <= episodes; ++e) {
+    const auto& row = sr[static_cast<size_t>(e)];
+    EXPECT_EQ(std::stoi(row[0]), e);
+    for (size_t k = 1; k < row.size(); ++k) {
+      const double v = std::stod(row[k]);
+      EXPECT_GE(v, 0.0) << "column " << sr[0][k];
+      EXPECT_LE(v, 1.0) << "column " << sr[0][k];
+    }
+    EXPECT_LE(std::stod(row[2]), std::stod(row[1]));  // lo ≤ mean ≤ hi
+    EXPECT_LE(std::stod(row[1]), std::stod(row[3]));
+    EXPECT_NEAR(std::stod(row[1]), by_episode[static_cast<size_t>(e - 1)], 1e-6);
+  }
+  EXPECT_EQ(summary["mc_runs"], runs);
+  EXPECT_EQ(summary["episodes"], episodes);
+  size_t records = 0;
+  for (const auto& f : fs::directory_iterator(d / "runs"))
+    records += f.path().extension() == ".json";
+  EXPECT_EQ(records, static_cast<size_t>(runs));
+  // is_episodes = first_two_and_last: with 3 episodes all three, K rows each.
+  EXPECT_EQ(ReadCsv((d / "is.csv").string()).size(), 1u + 3u * static_cast<size_t>(steps));
+}
+
+bool HaveMatplotlib() {
+  return fs::exists("/usr/bin/python3") &&
+         std::system("/usr/bin/python3 -c 'import matplotlib, numpy' >/dev/null 2>&1") == 0;
+}
+
+bool StartsWith(const fs::path& p, const std::string& magic) {
+  std::ifstream in(p, std::ios::binary);
+  std::string head(magic.size(), '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  return head == magic;
+}
+
+// One test, so one world build (the radar cache costs seconds): run, check, resume, plot.
+TEST(Experiments, EndToEndTinyRunResumeAndPlot) {
+  const std::string dir = test::TempDir();
+  WorldCache cache;
+  ExperimentOptions opt = Tiny(dir);
+  std::vector<std::string> errors;
+  // One figure of each kind that needs no other world (fig10 and fig14 need other radars and
+  // scenes: left out for time).
+  const std::vector<std::string> names{"fig4", "fig6", "fig8", "fig11"};
+  auto outcomes = RunExperiments(names, opt, &errors, &cache);
+  ASSERT_TRUE(errors.empty()) << errors.front();
+  ASSERT_EQ(outcomes.size(), 4u);
+  // One world for all: same scene, radar and mapping.
+  EXPECT_EQ(cache.num_worlds(), 1u);
+
+  auto top = ReadJson(dir + "/experiment.json");
+  ASSERT_EQ(top["experiments"].size(), 4u);
+  EXPECT_EQ(top["experiments"][3]["directory"], "fig11");
+
+  const fs::path f11 = fs::path(dir) / "fig11";
+  auto j = ReadJson((f11 / "experiment.json").string());
+  EXPECT_EQ(j["status"], "finished");
+  std::vector<std::string> labels;
+  for (const auto& c : j["curves"]) {
+    labels.push_back(c["label"]);
+    EXPECT_EQ(c["status"], "done");
+    EXPECT_TRUE(fs::is_directory(f11 / c["directory"].get<std::string>()));
+    ExpectConsistentCurve(f11 / c["directory"].get<std::string>(), 2, 3, 20);
+    EXPECT_EQ(c["targets"], nlohmann::json::parse("[[14, 16]]"));  // S, MODEL.md §2
+  }
+  EXPECT_EQ(labels, (std::vector<std::string>{"il", "cc", "dc_bestabs"}));
+  // Curve directories are exactly the curves.
+  size_t dirs = 0;
+  for (const auto& f : fs::directory_iterator(f11)) dirs += f.is_directory();
+  EXPECT_EQ(dirs, 3u);
+  EXPECT_THAT(ReadFile((f11 / "il" / "config.yaml").string()), HasSubstr("cooperation: il\n"));
+  EXPECT_TRUE(fs::exists(f11 / "il" / "q_uav0.npy"));
+  EXPECT_TRUE(fs::exists(f11 / "cc" / "q_shared.npy"));
+  // The world was shared: the curves report the same build time.
+  EXPECT_EQ(ReadJson((f11 / "il" / "summary.json").string())["world_build_s"],
+            ReadJson((f11 / "cc" / "summary.json").string())["world_build_s"]);
+  // fig4 is one Monte Carlo run whatever --mc says.
+  ExpectConsistentCurve(fs::path(dir) / "fig4" / "cc", 1, 3, 20);
+
+  // Resume: every curve is finished, so none runs again and nothing is rewritten.
+  ExperimentSpec spec = GetExperiment("fig11");
+  opt.out_dir = f11.string();
+  opt.resume = true;
+  const auto mtime = fs::last_write_time(f11 / "cc" / "summary.json");
+  ExperimentOutcome again = RunExperiment(spec, opt, &cache);
+  for (const auto& c : again.curves) {
+    EXPECT_TRUE(c.skipped) << c.label;
+    EXPECT_EQ(c.status, "skipped");
+  }
+  EXPECT_EQ(fs::last_write_time(f11 / "cc" / "summary.json"), mtime);
+  EXPECT_DOUBLE_EQ(again.curves[1].sr_final, outcomes[3].curves[1].sr_final);
+
+  // A partial curve (no summary, one run record missing) continues; the others are skipped,
+  // and the result equals the uninterrupted one.
+  const fs::path copy = fs::path(dir) / "fig11-partial";
+  fs::copy(f11, copy, fs::copy_options::recursive);
+  const std::string sr_before = ReadFile((f11 / "cc" / "sr.csv").string());
+  fs::remove(copy / "cc" / "summary.json");
+  fs::remove(copy / "cc" / "runs" / "run_00001.json");
+  opt.out_dir = copy.string();
+  ExperimentOutcome partial = RunExperiment(spec, opt, &cache);
+  EXPECT_TRUE(partial.curves[0].skipped);
+  EXPECT_FALSE(partial.curves[1].skipped);
+  EXPECT_EQ(partial.curves[1].status, "done");
+  EXPECT_EQ(partial.curves[1].runs_resumed, 1);
+  EXPECT_TRUE(partial.curves[2].skipped);
+  EXPECT_EQ(ReadFile((copy / "cc" / "sr.csv").string()), sr_before);
+  ExpectConsistentCurve(copy / "cc", 2, 3, 20);
+  EXPECT_EQ(cache.num_worlds(), 1u);
+
+  // A fresh run into a finished directory refuses to mix with it.
+  opt.resume = false;
+  opt.out_dir = f11.string();
+  EXPECT_THAT(InputErrorOf([&] { RunExperiment(spec, opt, &cache); }), HasSubstr("--resume"));
+  // A changed setting is not "finished": --resume refuses it before writing anything.
+  opt.resume = true;
+  opt.sets.push_back("xi=0.5");
+  const std::string cc_config = ReadFile((f11 / "cc" / "config.yaml").string());
+  EXPECT_THAT(InputErrorOf([&] { RunExperiment(spec, opt, &cache); }), HasSubstr("another config"));
+  EXPECT_EQ(ReadFile((f11 / "cc" / "config.yaml").string()), cc_config);  // untouched
+  EXPECT_EQ(ReadJson((f11 / "experiment.json").string())["status"], "finished");
+
+  // tools/plot draws every figure of the directory, PNG and PDF.
+  if (!HaveMatplotlib()) GTEST_SKIP() << "no /usr/bin/python3 with matplotlib and numpy";
+  const std::string out = dir + "/plots";
+  const std::string cmd =
+      test::SourceDir() + "/tools/plot " + dir + " --out " + out + " >/dev/null";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd;
+  for (const auto& name : names) {
+    const fs::path base = fs::path(out) / name / name;
+    EXPECT_TRUE(StartsWith(base.string() + ".png", "\x89PNG")) << base;
+    EXPECT_TRUE(StartsWith(base.string() + ".pdf", "%PDF")) << base;
+  }
+  // A single `drnsim run` directory (a curve's) works too, and the IS plot with it.
+  const std::string run = dir + "/fig11/cc";
+  ASSERT_EQ(std::system((test::SourceDir() + "/tools/plot " + run + " >/dev/null").c_str()), 0);
+  for (const char* f : {"run_sr.png", "run_is.pdf", "run_trajectories.png", "run_q.pdf"})
+    EXPECT_TRUE(fs::exists(fs::path(run) / f)) << f;
+  // Not a result directory: exit code 2.
+  const int bad =
+      std::system((test::SourceDir() + "/tools/plot " + dir + "/plots 2>/dev/null").c_str());
+  EXPECT_TRUE(WIFEXITED(bad) && WEXITSTATUS(bad) == 2);
+}
+
+}  // namespace
+}  // namespace drnsim::experiment
