@@ -56,6 +56,9 @@ target_compile_options(drnsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 if(DRNSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
+  # GCC 12 reports -Wmaybe-uninitialized false positives inside libstdc++ (std::regex,
+  # std::function) when instrumenting; the release build keeps the warning as an error.
+  target_compile_options(drnsim_warnings INTERFACE -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

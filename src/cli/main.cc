@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "bench_command.h"
 #include "drnsim/core/error.h"
 #include "drnsim/core/version.h"
 #include "experiment_command.h"
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   drnsim::cli::AddRunCommand(app);
   drnsim::cli::AddSceneCommands(app);
   drnsim::cli::AddRadarCommands(app);
+  drnsim::cli::AddBenchCommand(app);
   drnsim::cli::AddExperimentCommand(app);
   try {
     app.parse(argc, argv);

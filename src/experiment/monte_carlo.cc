@@ -124,8 +124,35 @@ MonteCarloResult RunMonteCarlo(const mission::MissionWorld& world,
   }
 
   std::atomic<int> finished{mc.runs_resumed};
+  // Progress in runs × episodes: a bar redrawn on a terminal (at most every 0.1 s), plain
+  // lines every 10 % of the runs otherwise.
+  const int64_t total_episodes = int64_t(n) * config.episodes;
+  std::atomic<int64_t> episodes_done{int64_t(mc.runs_resumed) * config.episodes};
   std::mutex print_mutex;
+  double last_draw = -1.0;
   const bool tty = options.progress && isatty(STDERR_FILENO);
+  auto draw = [&](bool final_line) {
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const int64_t eps = episodes_done.load();
+    const int64_t fresh = eps - int64_t(mc.runs_resumed) * config.episodes;
+    const double eta = fresh > 0 ? el / double(fresh) * double(total_episodes - eps) : 0.0;
+    fmt::print(
+        stderr, "\r  runs {:>5}/{:<5} episodes {:>7}/{:<7} [{:<30}] {:6.1f} s, ETA {:6.1f} s",
+        finished.load(), n, eps, total_episodes,
+        std::string(static_cast<size_t>(30 * eps / std::max<int64_t>(1, total_episodes)), '#'), el,
+        eta);
+    if (final_line) fmt::print(stderr, "\n");
+  };
+  auto on_episode = [&] {
+    ++episodes_done;
+    if (!tty) return;
+    std::unique_lock<std::mutex> lock(print_mutex, std::try_to_lock);
+    if (!lock.owns_lock()) return;
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (el - last_draw < 0.1) return;
+    last_draw = el;
+    draw(false);
+  };
   auto report = [&](int count) {
     if (!options.progress) return;
     std::lock_guard<std::mutex> lock(print_mutex);
@@ -133,11 +160,10 @@ MonteCarloResult RunMonteCarlo(const mission::MissionWorld& world,
     const int fresh = count - mc.runs_resumed;
     const double eta = fresh > 0 ? el / fresh * (n - count) : 0.0;
     if (tty)
-      fmt::print(stderr, "\r  runs {:>5}/{:<5} [{:<30}] {:5.1f} s, ETA {:5.1f} s", count, n,
-                 std::string(static_cast<size_t>(30 * count / std::max(1, n)), '#'), el, eta);
+      draw(count == n);
     else if (count == n || count % std::max(1, n / 10) == 0)
-      fmt::print(stderr, "  runs {}/{} done, {:.1f} s, ETA {:.1f} s\n", count, n, el, eta);
-    if (tty && count == n) fmt::print(stderr, "\n");
+      fmt::print(stderr, "  runs {}/{} done ({} episodes each), {:.1f} s, ETA {:.1f} s\n", count, n,
+                 config.episodes, el, eta);
   };
 
   auto do_run = [&](int r) {
@@ -145,7 +171,7 @@ MonteCarloResult RunMonteCarlo(const mission::MissionWorld& world,
     mission::RunArtifacts artifacts;
     const bool want_artifacts = options.artifacts && r == 0 && !options.out_dir.empty();
     mission::RunResult res =
-        mission::RunMission(world, config, r, want_artifacts ? &artifacts : nullptr);
+        mission::RunMission(world, config, r, want_artifacts ? &artifacts : nullptr, on_episode);
     if (want_artifacts) WriteRunArtifacts(options.out_dir, world, config, artifacts);
     if (!options.out_dir.empty()) WriteFileAtomic(run_path(r), RunResultJson(res, hash));
     mc.runs[static_cast<size_t>(r)] = std::move(res);

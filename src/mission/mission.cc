@@ -54,7 +54,7 @@ struct UavState {
 }  // namespace
 
 RunResult RunMission(const MissionWorld& world, const MissionConfig& config, int run,
-                     RunArtifacts* artifacts) {
+                     RunArtifacts* artifacts, const std::function<void()>& on_episode) {
   const auto& g = world.grid();
   const auto& model = *world.model;
   const int M = config.uavs;
@@ -395,6 +395,7 @@ RunResult RunMission(const MissionWorld& world, const MissionConfig& config, int
         result.is_team.push_back(is_eval.EvaluateLogOdds(team_log_odds).total());
       }
     }
+    if (on_episode) on_episode();
   }
   if (multi && config.assignment == Assignment::kMab) close_arm();
   if (artifacts) {

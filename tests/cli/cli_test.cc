@@ -228,4 +228,21 @@ TEST(Cli, KilledRunResumesToTheSameResult) {
   EXPECT_GT(b["runs_resumed"].get<int>(), 0);
 }
 
+TEST(Cli, BenchQuickJsonListsEveryFigure) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "timings under the address sanitizer mean nothing";
+#endif
+  Result r = RunDrnsim("bench --quick --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out.substr(r.out.find('[')));
+  ASSERT_GE(j.size(), 9u);
+  for (const auto& e : j) {
+    for (const char* k : {"name", "value", "unit", "reference", "ratio"})
+      EXPECT_TRUE(e.contains(k)) << k;
+    EXPECT_GT(e["value"].get<double>(), 0) << e["name"];
+    EXPECT_NEAR(e["ratio"].get<double>(), e["value"].get<double>() / e["reference"].get<double>(),
+                1e-9);
+  }
+}
+
 }  // namespace

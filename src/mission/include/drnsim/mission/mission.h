@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "drnsim/learning/cooperation.h"
@@ -55,7 +56,9 @@ struct RunArtifacts {
 };
 
 /// Runs Monte Carlo run `run`. `artifacts` (optional) receives the last episode's details.
+/// `on_episode` (optional) is called after every finished episode, for progress reports.
 RunResult RunMission(const MissionWorld& world, const MissionConfig& config, int run,
-                     RunArtifacts* artifacts = nullptr);
+                     RunArtifacts* artifacts = nullptr,
+                     const std::function<void()>& on_episode = {});
 
 }  // namespace drnsim::mission
