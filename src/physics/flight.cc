@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "bullet_mesh.h"
 #include "drnsim/core/error.h"
 
 namespace drnsim::physics {
@@ -19,7 +20,6 @@ btVector3 ToBt(const Eigen::Vector3d& v) {
   return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()),
                    static_cast<btScalar>(v.z()));
 }
-btVector3 ToBt(const Eigen::Vector3f& v) { return btVector3(v.x(), v.y(), v.z()); }
 Eigen::Vector3d ToEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
 [[noreturn]] void Fail(const std::string& field, double got, const std::string& expected) {
@@ -222,15 +222,7 @@ FlightWorld::FlightWorld(const scene::TriangleSoup& soup, const FlightParams& pa
   m.num_triangles = soup.num_triangles();
   if (soup.num_triangles() == 0) return;
 
-  // The same indexed copy of the soup as CollisionWorld builds: triangle i is the soup's i.
-  m.mesh = std::make_unique<btTriangleMesh>(/*use32bitIndices=*/true,
-                                            /*use4componentVertices=*/false);
-  m.mesh->preallocateVertices(static_cast<int>(soup.num_vertices()));
-  m.mesh->preallocateIndices(static_cast<int>(3 * soup.num_triangles()));
-  for (const auto& v : soup.vertices) m.mesh->findOrAddVertex(ToBt(v), false);
-  for (const auto& t : soup.triangles)
-    m.mesh->addTriangleIndices(static_cast<int>(t[0]), static_cast<int>(t[1]),
-                               static_cast<int>(t[2]));
+  m.mesh = BuildBulletMesh(soup);  // Bullet's triangle i is the soup's triangle i
   m.mesh_shape = std::make_unique<btBvhTriangleMeshShape>(
       m.mesh.get(), /*useQuantizedAabbCompression=*/true, /*buildBvh=*/true);
   // The margin is the look-ahead of UAV–building contacts, not padding (see kContactLookahead_m):
