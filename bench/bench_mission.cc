@@ -10,6 +10,11 @@
 //      BM_AssignmentVsMission times both in one benchmark, alternating one mission run and a
 //      batch of instants and measuring each in thread CPU time, so that the host's drift cancels
 //      out of the ratio.
+//  (c) Flight mode (docs/flight.md): one Monte Carlo run of 1 episode × K = 30 steps per
+//      iteration on paper-single with M = 2 (the scene's starts) and M = 16 (starts spread over
+//      the free cells), radar noise on, sensing at the true poses. Counters: UAV-steps per CPU
+//      second, physics steps per CPU second and the real-time factor (simulated seconds per
+//      CPU second; target ≥ 300 for M = 2).
 #include <benchmark/benchmark.h>
 
 #include <time.h>
@@ -26,6 +31,7 @@
 #include "drnsim/mission/mission.h"
 #include "drnsim/mission/mission_config.h"
 #include "drnsim/mission/mission_world.h"
+#include "drnsim/scene/scene_file.h"
 
 namespace {
 
@@ -144,6 +150,56 @@ void BM_AssignmentVsMission(benchmark::State& state) {
                  ", share = instant / (20 x 4 UAV-steps)");
 }
 BENCHMARK(BM_AssignmentVsMission)->ArgName("noise")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+// (c) paper-single with M starts: the scene's own for M ≤ 2, else M free cells spread evenly
+// over the grid's free cells (every ⌊N_free / M⌋-th), heading 0.
+const MissionSetup& FlightMission(int m) {
+  static std::array<std::unique_ptr<MissionSetup>, 2> setups;
+  auto& s = setups[m <= 2 ? 0 : 1];
+  if (!s) {
+    s = std::make_unique<MissionSetup>();
+    s->config =
+        mission::LoadMissionConfig("", {"uavs=" + std::to_string(m), "episodes=1", "steps=30",
+                                        "is_episodes=none", "mode=flight", "cooperation=il"});
+    scene::Scene sc = scene::LoadScene("paper-single");
+    if (m > 2) {
+      auto probe = grid::GridModel::FromScene(sc);
+      const auto& free = probe->grid().free_cells();
+      sc.spec.uavs.clear();
+      for (int i = 0; i < m; ++i) {
+        scene::UavStart u;
+        u.at.cell = probe->grid().Coords(free[static_cast<size_t>(i) * (free.size() / m)]);
+        sc.spec.uavs.push_back(u);
+      }
+    }
+    s->world = mission::BuildMissionWorld(grid::GridModel::FromScene(std::move(sc)), s->config);
+  }
+  return *s;
+}
+
+void BM_FlightMission(benchmark::State& state) {
+  const int m = static_cast<int>(state.range(0));
+  const MissionSetup& s = FlightMission(m);
+  int64_t uav_steps = 0, physics_steps = 0;
+  double cpu_s = 0;
+  int run = 0;
+  for (auto _ : state) {
+    const double t0 = ThreadCpuSeconds();
+    const mission::RunResult r = mission::RunMission(*s.world, s.config, run++ % 8);
+    cpu_s += ThreadCpuSeconds() - t0;
+    uav_steps += r.uav_steps;
+    physics_steps += r.physics_steps;
+    benchmark::DoNotOptimize(r.khat.data());
+  }
+  const double rate = s.world->model->spec().flight.physics_rate_hz;
+  state.SetItemsProcessed(uav_steps);
+  state.counters["physics_steps_per_cpu_s"] = static_cast<double>(physics_steps) / cpu_s;
+  state.counters["real_time_factor"] = static_cast<double>(physics_steps) / rate / cpu_s;
+  state.counters["sim_s_per_step"] =
+      static_cast<double>(physics_steps) / rate / static_cast<double>(uav_steps / m);
+  state.SetLabel("paper-single flight mode, noise on, items = UAV-steps");
+}
+BENCHMARK(BM_FlightMission)->ArgName("M")->Arg(2)->Arg(16)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -44,6 +44,11 @@ std::string RunResultJson(const mission::RunResult& r, const std::string& config
   j["uav_steps"] = r.uav_steps;
   j["obstacle_hits"] = r.obstacle_hits;
   j["refused_moves"] = r.refused_moves;
+  j["physics_steps"] = r.physics_steps;
+  j["flight_timeouts"] = r.flight_timeouts;
+  j["wall_collisions"] = r.wall_collisions;
+  j["uav_collisions"] = r.uav_collisions;
+  j["max_impulse_ns"] = r.max_impulse_ns;
   return j.dump() + "\n";
 }
 
@@ -69,6 +74,11 @@ mission::RunResult RunResultFromJson(const std::string& text, const std::string&
     r.uav_steps = j.at("uav_steps").get<int64_t>();
     r.obstacle_hits = j.at("obstacle_hits").get<int64_t>();
     r.refused_moves = j.at("refused_moves").get<int64_t>();
+    r.physics_steps = j.at("physics_steps").get<int64_t>();
+    r.flight_timeouts = j.at("flight_timeouts").get<int64_t>();
+    r.wall_collisions = j.at("wall_collisions").get<int64_t>();
+    r.uav_collisions = j.at("uav_collisions").get<int64_t>();
+    r.max_impulse_ns = j.at("max_impulse_ns").get<double>();
   } catch (const nlohmann::json::exception& e) {
     ThrowInputError(file, 0, "", fmt::format("a damaged run record ({})", e.what()),
                     "a run record written by drnsim (delete it to rerun that run)");

@@ -6,12 +6,14 @@
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "drnsim/core/error.h"
 #include "drnsim/core/io.h"
 #include "drnsim/core/npy.h"
 #include "drnsim/core/version.h"
 #include "drnsim/grid/map_export.h"
+#include "drnsim/mapping/mapping_params.h"
 #include "drnsim/mapping/octo_map.h"
 
 namespace drnsim::experiment {
@@ -33,6 +35,47 @@ void WriteRunArtifacts(const std::string& dir, const mission::MissionWorld& worl
     }
   }
   WriteFileAtomic((fs::path(dir) / "trajectories.csv").string(), csv);
+
+  // The radar's scans of the same episode (docs/viewer.md): scans.npy (M, K, beams), the
+  // detected range in metres per beam at steps 1..K (−1: no return, ScanVector::kNoReturn),
+  // and scan_headings.npy (M, K), the heading in degrees (0 = +x, 90 = +y) of each scan.
+  if (M > 0 && !a.scans[0].empty()) {
+    const size_t K = a.scans[0].size();
+    const size_t B = static_cast<size_t>(world.radar.num_beams);
+    std::vector<double> ranges, headings;
+    ranges.reserve(static_cast<size_t>(M) * K * B);
+    headings.reserve(static_cast<size_t>(M) * K);
+    for (const auto& per_uav : a.scans) {
+      DRNSIM_DEMAND(per_uav.size() == K);
+      for (const auto& s : per_uav) {
+        DRNSIM_DEMAND(s.range_m.size() == B);
+        ranges.insert(ranges.end(), s.range_m.begin(), s.range_m.end());
+        headings.push_back(mapping::HeadingYawRad(s.heading) * 180.0 / std::numbers::pi);
+      }
+    }
+    WriteNpy((fs::path(dir) / "scans.npy").string(), ranges, {static_cast<size_t>(M), K, B});
+    WriteNpy((fs::path(dir) / "scan_headings.npy").string(), headings, {static_cast<size_t>(M), K});
+  }
+
+  // Flight mode (docs/flight.md): the last episode's poses at the physics rate, when each
+  // mission step ended, and every collision of run 0.
+  if (config.mode == mission::Mode::kFlight) {
+    std::string f = "t_s,uav,x_m,y_m,z_m,yaw_deg\n";
+    for (const auto& s : a.flight_samples)
+      f += fmt::format("{:.6f},{},{:.6f},{:.6f},{:.6f},{:.4f}\n", s.t_s, s.uav, s.position_m.x(),
+                       s.position_m.y(), s.position_m.z(), s.yaw_deg);
+    WriteFileAtomic((fs::path(dir) / "flight_trajectory.csv").string(), f);
+    std::string st = "step,t_s\n";
+    for (size_t k = 0; k < a.flight_step_end_s.size(); ++k)
+      st += fmt::format("{},{:.6f}\n", k + 1, a.flight_step_end_s[k]);
+    WriteFileAtomic((fs::path(dir) / "flight_steps.csv").string(), st);
+    std::string col = "episode,step,t_s,uav,other,x_m,y_m,z_m,impulse_ns\n";
+    for (const auto& c : a.collisions)
+      col += fmt::format("{},{},{:.6f},{},{},{:.6f},{:.6f},{:.6f},{:.9g}\n", c.episode, c.step,
+                         c.t_s, c.uav, c.other, c.position_m.x(), c.position_m.y(),
+                         c.position_m.z(), c.impulse_ns);
+    WriteFileAtomic((fs::path(dir) / "collisions.csv").string(), col);
+  }
 
   // Final Q-tables: (tasks, height, width, actions) so that q[0, y, x, a] is cell (x, y).
   for (int t = 0; t < a.q.num_tables(); ++t) {
@@ -172,6 +215,31 @@ void WriteMonteCarloOutputs(const std::string& dir, const mission::MissionWorld&
     j["assignment"] = mission::ToString(config.assignment);
     j["assign_instants"] = instants;
     j["shared_target_fraction"] = instants ? double(shared) / double(instants) : 0.0;
+  }
+  j["mode"] = mission::ToString(config.mode);
+  if (config.mode == mission::Mode::kFlight) {
+    int64_t physics_steps = 0, timeouts = 0, wall = 0, uav = 0;
+    double max_impulse = 0;
+    for (const auto& r : mc.runs) {
+      physics_steps += r.physics_steps;
+      timeouts += r.flight_timeouts;
+      wall += r.wall_collisions;
+      uav += r.uav_collisions;
+      max_impulse = std::max(max_impulse, r.max_impulse_ns);
+    }
+    const double simulated_s =
+        static_cast<double>(physics_steps) / world.model->spec().flight.physics_rate_hz;
+    const double fresh_cpu = mc.cpu_s;
+    const double fresh_share =
+        double(config.mc_runs - mc.runs_resumed) / std::max(1, config.mc_runs);
+    j["flight"] = {
+        {"physics_steps", physics_steps},
+        {"simulated_s", simulated_s},
+        {"real_time_factor_per_cpu_s", fresh_cpu > 0 ? simulated_s * fresh_share / fresh_cpu : 0.0},
+        {"step_timeouts", timeouts},
+        {"wall_collisions", wall},
+        {"uav_collisions", uav},
+        {"max_impulse_ns", max_impulse}};
   }
   j["obstacle_hits"] = hits;
   j["refused_moves"] = refused;

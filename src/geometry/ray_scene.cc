@@ -193,6 +193,11 @@ RayScene::RayScene(const scene::TriangleSoup& soup, BuildQuality quality)
   m.errors.Check("rtcNewScene");
   rtcSetSceneBuildQuality(m.scene.get(), ToEmbree(quality));
   m.errors.Check("rtcSetSceneBuildQuality");
+  // Watertight triangle tests: without it a ray through the shared edge of two triangles may
+  // slip through a wall, and whether it does depends on the traversal kernel (a radar fan
+  // traced with and without the coherent-ray hint differed in 22 of 60 scans).
+  rtcSetSceneFlags(m.scene.get(), RTC_SCENE_FLAG_ROBUST);
+  m.errors.Check("rtcSetSceneFlags");
 
   std::unique_ptr<RTCGeometryTy, GeometryDeleter> geom(
       rtcNewGeometry(m.device.get(), RTC_GEOMETRY_TYPE_TRIANGLE));
@@ -259,10 +264,12 @@ bool RayScene::Occluded(const Ray& ray) const {
   return r.tfar < ray.t_far_m;
 }
 
-void RayScene::ClosestHits(std::span<const Ray> rays, std::span<Hit> hits) const {
+void RayScene::ClosestHits(std::span<const Ray> rays, std::span<Hit> hits,
+                           Coherence coherence) const {
   DRNSIM_DEMAND(rays.size() == hits.size());
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
+  if (coherence == Coherence::kCoherent) context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   alignas(64) int valid[16];
   alignas(64) RTCRayHit16 packet;
   alignas(64) float scale[16];

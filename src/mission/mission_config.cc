@@ -74,6 +74,7 @@ double NonNegative(YamlMap& m, const std::string& key, double fallback) {
 
 }  // namespace
 
+const char* ToString(Mode m) { return m == Mode::kGrid ? "grid" : "flight"; }
 const char* ToString(Arrival a) { return a == Arrival::kContinue ? "continue" : "hover"; }
 const char* ToString(Assignment a) {
   switch (a) {
@@ -121,6 +122,13 @@ MissionConfig LoadMissionConfig(const std::string& path,
   }
   c.threads = m.GetInt("threads", 0);
   if (c.threads < 0) m.Fail("threads", fmt::format("{}", c.threads), "0 (all cores) or more");
+
+  c.mode = ParseChoice(m, "mode", Mode::kGrid, {{"grid", Mode::kGrid}, {"flight", Mode::kFlight}});
+  {
+    YamlMap f = m.GetMap("flight");
+    c.flight_trajectory_every = PositiveInt(f, "trajectory_every", c.flight_trajectory_every);
+    f.Finish();
+  }
 
   // Cooperation (spec §5).
   if (m.Has("cooperation"))
@@ -253,7 +261,8 @@ std::string MissionConfigYaml(const MissionConfig& c, const std::string& scene) 
   return fmt::format(
       "# drnsim {} — fully resolved mission config\n"
       "drnsim_version: {}\nscene: {}\n"
-      "mc_runs: {}\nepisodes: {}\nsteps: {}\nuavs: {}\nseed: {}\n"
+      "mc_runs: {}\nepisodes: {}\nsteps: {}\nuavs: {}\nseed: {}\nmode: {}\n"
+      "flight:\n  trajectory_every: {}\n"
       "cooperation: {}\nbest_abs: {}\nshare: {}\nshare_every: {}\ncomm_range_m: {}\n"
       "comm_los_only: {}\nalpha: {}\ngamma: {}\neta: {}\nxi1: {}\nxi2: {}\narrival: {}\n"
       "detection_reward: {}\nis_episodes: {}\n"
@@ -263,11 +272,11 @@ std::string MissionConfigYaml(const MissionConfig& c, const std::string& scene) 
       "mapping:\n  no_return: {}\n  reward_norm: {}\n  free_range_m: {}\n  hit_offset_cells: {}\n  "
       "p_free: {}\n"
       "  p_occupied: {}\n  p_min: {}\n  p_max: {}\n",
-      Version(), Version(), scene, c.mc_runs, c.episodes, c.steps, c.uavs, c.seed,
-      learning::ToString(c.cooperation.scheme), learning::ToString(c.cooperation.best_abs),
-      learning::ToString(c.cooperation.scope), c.cooperation.share_every, comm,
-      c.cooperation.los_only, c.q.alpha, c.q.gamma, c.reward.eta, c.reward.xi1, c.reward.xi2,
-      ToString(c.arrival),
+      Version(), Version(), scene, c.mc_runs, c.episodes, c.steps, c.uavs, c.seed, ToString(c.mode),
+      c.flight_trajectory_every, learning::ToString(c.cooperation.scheme),
+      learning::ToString(c.cooperation.best_abs), learning::ToString(c.cooperation.scope),
+      c.cooperation.share_every, comm, c.cooperation.los_only, c.q.alpha, c.q.gamma, c.reward.eta,
+      c.reward.xi1, c.reward.xi2, ToString(c.arrival),
       (c.detection_reward == sensing::DetectionRewardMode::kDb ? "db" : "linear"),
       ToString(c.is_episodes), ToString(c.assignment), c.assign_every, c.assign_until,
       c.mab.schedule == learning::MabSchedule::kPerInstant ? "per_instant" : "per_step",

@@ -40,9 +40,12 @@ std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid
         std::vector<scene::PointScatterer> s(spec.scatterers.begin(), spec.scatterers.end());
         return s;
       }());
-  w->radar_cache = std::make_unique<sensing::RadarCache>(
-      sensing::RadarCache::Build(*w->radar_model, g, config.threads));
+  const bool grid_mode = config.mode == Mode::kGrid;
+  if (grid_mode)
+    w->radar_cache = std::make_unique<sensing::RadarCache>(
+        sensing::RadarCache::Build(*w->radar_model, g, config.threads));
   w->los = std::make_unique<sensing::LosCache>(sensing::LosCache::Build(*model));
+  w->links = std::make_unique<sensing::LinkTracer>(*model);
   for (const auto& t : model->targets())
     w->radio.push_back(sensing::ComputeRadioConstants(spec.radio, g.cell_m(), t.power_dbm));
 
@@ -54,7 +57,7 @@ std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid
   w->cell_slot.assign(static_cast<size_t>(g.num_cells()), -1);
   for (size_t i = 0; i < g.free_cells().size(); ++i)
     w->cell_slot[static_cast<size_t>(g.free_cells()[i])] = static_cast<int32_t>(i);
-  if (!config.radar_noise) {
+  if (grid_mode && !config.radar_noise) {
     w->noiseless_scans.resize(g.free_cells().size() * 4);
     for (size_t i = 0; i < g.free_cells().size(); ++i)
       for (int h = 0; h < 4; ++h)

@@ -22,66 +22,16 @@ btVector3 ToBt(const Eigen::Vector3d& v) {
 }
 Eigen::Vector3d ToEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
-[[noreturn]] void Fail(const std::string& field, double got, const std::string& expected) {
-  ThrowInputError("", 0, "flight." + field, fmt::format("{}", got), expected);
-}
-void RequirePositive(const std::string& field, double v, const std::string& unit) {
-  if (!(std::isfinite(v) && v > 0)) Fail(field, v, "a finite value > 0 " + unit);
-}
-void RequireNonNegative(const std::string& field, double v, const std::string& unit) {
-  if (!(std::isfinite(v) && v >= 0)) Fail(field, v, "a finite value >= 0 " + unit);
-}
-
 // An angle wrapped into (−π, π].
 double WrapAngle(double a) {
   a = std::remainder(a, 2 * std::numbers::pi);  // [−π, π]
   return a <= -std::numbers::pi ? a + 2 * std::numbers::pi : a;
 }
 
-// Above this many physics steps one StepUntilArrived call is surely a configuration mistake.
-constexpr double kMaxStepsPerCall = 1e9;
 // Contact-log entries reserved up front, so that ordinary brushes with walls do not allocate.
 constexpr size_t kReservedContacts = 4096;
 
 }  // namespace
-
-void FlightParams::Validate() const {
-  RequirePositive("mass_kg", mass_kg, "kg");
-  RequirePositive("radius_m", radius_m, "m");
-  RequireNonNegative("linear_drag_ns_per_m", linear_drag_ns_per_m, "N·s/m");
-  RequirePositive("max_accel_mps2", max_accel_mps2, "m/s²");
-  RequirePositive("max_speed_mps", max_speed_mps, "m/s");
-  RequirePositive("braking_accel_mps2", braking_accel_mps2, "m/s²");
-  if (!(braking_accel_mps2 <= max_accel_mps2))
-    Fail("braking_accel_mps2", braking_accel_mps2,
-         fmt::format("<= max_accel_mps2 = {} m/s²", max_accel_mps2));
-  RequirePositive("position_gain_per_s", position_gain_per_s, "1/s");
-  RequirePositive("velocity_gain_per_s", velocity_gain_per_s, "1/s");
-  RequirePositive("physics_rate_hz", physics_rate_hz, "Hz");
-  // Explicit first-order velocity loop: k_v·dt ≤ 0.5 keeps it monotone with margin.
-  if (!(velocity_gain_per_s <= 0.5 * physics_rate_hz))
-    Fail("velocity_gain_per_s", velocity_gain_per_s,
-         fmt::format("<= physics_rate_hz / 2 = {} 1/s", 0.5 * physics_rate_hz));
-  // Contacts are seen kContactLookahead_m ahead; two UAVs closing at v_max each must not cover
-  // more than that in one step, or they may overlap before the solver sees them.
-  if (!(2 * max_speed_mps / physics_rate_hz <= FlightWorld::kContactLookahead_m))
-    Fail("physics_rate_hz", physics_rate_hz,
-         fmt::format(">= 2 · max_speed_mps / {} m = {} Hz (Bullet's contact look-ahead)",
-                     FlightWorld::kContactLookahead_m,
-                     2 * max_speed_mps / FlightWorld::kContactLookahead_m));
-  RequirePositive("arrival_tolerance_m", arrival_tolerance_m, "m");
-  RequirePositive("arrival_speed_mps", arrival_speed_mps, "m/s");
-  RequirePositive("step_timeout_s", step_timeout_s, "s");
-  if (!(step_timeout_s * physics_rate_hz <= kMaxStepsPerCall))
-    Fail("step_timeout_s", step_timeout_s,
-         fmt::format("<= {} s (1e9 steps at physics_rate_hz)", kMaxStepsPerCall / physics_rate_hz));
-  RequirePositive("max_yaw_rate_dps", max_yaw_rate_dps, "degrees/s");
-  RequireNonNegative("yaw_hold_distance_m", yaw_hold_distance_m, "m");
-  RequireNonNegative("gravity_mps2", gravity_mps2, "m/s²");
-  RequireNonNegative("friction", friction, "");
-  if (!(std::isfinite(restitution) && restitution >= 0 && restitution <= 1))
-    Fail("restitution", restitution, "a value in [0, 1]");
-}
 
 struct FlightWorld::Impl {
   FlightParams params;
@@ -112,6 +62,10 @@ struct FlightWorld::Impl {
   }
 
   const btRigidBody& body(int uav) const {
+    DRNSIM_DEMAND(uav >= 0 && uav < static_cast<int>(bodies.size()));
+    return *bodies[static_cast<size_t>(uav)];
+  }
+  btRigidBody& body(int uav) {
     DRNSIM_DEMAND(uav >= 0 && uav < static_cast<int>(bodies.size()));
     return *bodies[static_cast<size_t>(uav)];
   }
@@ -280,6 +234,25 @@ int FlightWorld::AddUav(const Eigen::Vector3d& position_m, double yaw_rad) {
 
 int FlightWorld::num_uavs() const { return static_cast<int>(impl_->bodies.size()); }
 
+void FlightWorld::ResetUav(int uav, const Eigen::Vector3d& position_m, double yaw_rad) {
+  DRNSIM_DEMAND(uav >= 0 && uav < num_uavs());
+  DRNSIM_DEMAND(position_m.allFinite());
+  DRNSIM_DEMAND(std::isfinite(yaw_rad));
+  Impl& m = *impl_;
+  btRigidBody& body = m.body(uav);
+  btTransform t;
+  t.setIdentity();
+  t.setOrigin(ToBt(position_m));
+  body.setWorldTransform(t);
+  body.setInterpolationWorldTransform(t);
+  body.setLinearVelocity(btVector3(0, 0, 0));
+  body.setInterpolationLinearVelocity(btVector3(0, 0, 0));
+  body.setAngularVelocity(btVector3(0, 0, 0));
+  body.clearForces();
+  m.targets[static_cast<size_t>(uav)] = position_m;
+  m.yaws[static_cast<size_t>(uav)] = WrapAngle(yaw_rad);
+}
+
 void FlightWorld::FlyTo(int uav, const Eigen::Vector3d& target_m) {
   DRNSIM_DEMAND(uav >= 0 && uav < num_uavs());
   DRNSIM_DEMAND(target_m.allFinite());
@@ -302,7 +275,9 @@ void FlightWorld::Step() {
 
 bool FlightWorld::Arrived(int uav) const { return impl_->Arrived(uav); }
 
-FlightResult FlightWorld::StepUntilArrived() {
+FlightResult FlightWorld::StepUntilArrived() { return StepUntilArrived({}); }
+
+FlightResult FlightWorld::StepUntilArrived(const std::function<void()>& after_step) {
   Impl& m = *impl_;
   const int n = num_uavs();
   const auto max_steps =
@@ -327,6 +302,7 @@ FlightResult FlightWorld::StepUntilArrived() {
   while (!all && k < max_steps) {
     Step();
     ++k;
+    if (after_step) after_step();
     all = update(k);
   }
   FlightResult result;

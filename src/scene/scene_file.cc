@@ -211,6 +211,36 @@ void ParseRadar(YamlMap m, RadarParams& r) {
   m.Finish();
 }
 
+// Flight mode's parameters (docs/flight.md); every key optional, checked by Validate with the
+// file and the key in the message. The radius is the UAV's collision radius of `uav:`.
+void ParseFlight(YamlMap m, double uav_radius_m, FlightParams& f) {
+  auto get = [&](const char* key, double& v) { v = m.GetDouble(key, v); };
+  get("mass_kg", f.mass_kg);
+  get("linear_drag_ns_per_m", f.linear_drag_ns_per_m);
+  get("max_accel_mps2", f.max_accel_mps2);
+  get("max_speed_mps", f.max_speed_mps);
+  get("braking_accel_mps2", f.braking_accel_mps2);
+  get("position_gain_per_s", f.position_gain_per_s);
+  get("velocity_gain_per_s", f.velocity_gain_per_s);
+  get("physics_rate_hz", f.physics_rate_hz);
+  get("arrival_tolerance_m", f.arrival_tolerance_m);
+  get("arrival_speed_mps", f.arrival_speed_mps);
+  get("step_timeout_s", f.step_timeout_s);
+  get("max_yaw_rate_dps", f.max_yaw_rate_dps);
+  get("yaw_hold_distance_m", f.yaw_hold_distance_m);
+  get("gravity_mps2", f.gravity_mps2);
+  get("friction", f.friction);
+  get("restitution", f.restitution);
+  f.radius_m = uav_radius_m;
+  const std::string file = m.file();
+  m.Finish();
+  try {
+    f.Validate();
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", file, e.what()));
+  }
+}
+
 }  // namespace
 
 SceneSpec ParseSceneString(const std::string& yaml, const std::string& file,
@@ -304,6 +334,7 @@ SceneSpec ParseSceneString(const std::string& yaml, const std::string& file,
 
   ParseRadio(root.GetMap("radio"), spec.radio);
   ParseRadar(root.GetMap("radar"), spec.radar);
+  ParseFlight(root.GetMap("flight"), spec.uav_radius_m, spec.flight);
   root.Finish();
   return spec;
 }

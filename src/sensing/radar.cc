@@ -117,7 +117,7 @@ void RadarModel::Scan(const Eigen::Vector3d& position_m, double heading_deg, Rad
     r.t_near_m = 0.0f;
     r.t_far_m = t_far;
   }
-  scene_->ClosestHits(s.rays, s.hits);
+  scene_->ClosestHits(s.rays, s.hits, geometry::RayScene::Coherence::kCoherent);  // 4×4 tiles
 
   // Deposit: a bin-major accumulator, so that the (padded) beams of a ray are contiguous and
   // the inner loop is a 4-wide SIMD multiply–add. Accumulated in float, in units of

@@ -332,6 +332,10 @@ TEST_P(RaySceneBatchTest, BatchedEqualsSingle) {
   std::vector<uint8_t> occluded(n, 7);
   rs.ClosestHits(rays, hits);
   rs.Occlusions(rays, occluded);
+  // The coherence hint changes Embree's traversal, never the answer.
+  std::vector<Hit> coherent_hits(n);
+  rs.ClosestHits(rays, coherent_hits, RayScene::Coherence::kCoherent);
+  for (size_t i = 0; i < n; ++i) ExpectSameHit(coherent_hits[i], hits[i], i);
   size_t num_hit = 0, num_occluded = 0;
   for (size_t i = 0; i < n; ++i) {
     ExpectSameHit(hits[i], rs.ClosestHit(rays[i]), i);

@@ -74,6 +74,30 @@ TEST(SceneFile, UnknownNestedKey) {
   EXPECT_THAT(msg, HasSubstr("pulses"));
 }
 
+TEST(SceneFile, FlightSectionSetsTheBodiesAndIsChecked) {
+  SceneSpec d = ParseSceneString(kPlan, "ok.yaml", ".");
+  EXPECT_DOUBLE_EQ(d.flight.mass_kg, 1.0);
+  EXPECT_DOUBLE_EQ(d.flight.physics_rate_hz, 240.0);
+  SceneSpec s = ParseSceneString(std::string(kPlan) +
+                                     "uav: {radius_m: 0.15}\nflight: {mass_kg: 2.5, "
+                                     "max_speed_mps: 1.0, physics_rate_hz: 300}\n",
+                                 "ok.yaml", ".");
+  EXPECT_DOUBLE_EQ(s.flight.mass_kg, 2.5);
+  EXPECT_DOUBLE_EQ(s.flight.max_speed_mps, 1.0);
+  EXPECT_DOUBLE_EQ(s.flight.physics_rate_hz, 300.0);
+  EXPECT_DOUBLE_EQ(s.flight.radius_m, 0.15);  // the UAV's radius, one source
+  std::string msg = ParseError(std::string(kPlan) + "flight: {mass_kg: -1}\n");
+  EXPECT_THAT(msg, HasSubstr("bad.yaml"));
+  EXPECT_THAT(msg, HasSubstr("flight.mass_kg"));
+  EXPECT_THAT(msg, HasSubstr("> 0"));
+  msg = ParseError(std::string(kPlan) + "flight: {radius_m: 0.3}\n");
+  EXPECT_THAT(msg, HasSubstr("flight.radius_m"));
+  EXPECT_THAT(msg, HasSubstr("unknown key"));
+  // A rate too low for the speed: Bullet's contact look-ahead would be outrun.
+  msg = ParseError(std::string(kPlan) + "flight: {max_speed_mps: 3, physics_rate_hz: 240}\n");
+  EXPECT_THAT(msg, HasSubstr("flight.physics_rate_hz"));
+}
+
 TEST(SceneFile, WrongType) {
   std::string msg = ParseError(std::string(kPlan) + "grid:\n  cell_m: half\n");
   EXPECT_THAT(msg, HasSubstr("bad.yaml:8:"));

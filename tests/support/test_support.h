@@ -12,6 +12,16 @@
 namespace drnsim::test {
 
 inline std::string SourceDir() { return DRNSIM_SOURCE_DIR; }
+
+/// Whether this build runs under the address sanitizer (GCC defines __SANITIZE_ADDRESS__):
+/// long end-to-end tests skip there and run in the release pass.
+inline constexpr bool UnderSanitizer() {
+#if defined(__SANITIZE_ADDRESS__)
+  return true;
+#else
+  return false;
+#endif
+}
 inline std::string BinaryDir() { return DRNSIM_BINARY_DIR; }
 /// The original, unmodified scenes (../shared/scenes), read-only.
 inline std::string SharedScenesDir() {

@@ -1,6 +1,7 @@
 // The files `drnsim run` writes (docs/config.md, "outputs"): config.yaml, sr.csv, is.csv,
-// summary.json, and for run 0 the last episode's trajectories, the final Q-tables (NPY) and
-// the beliefs (ROS map PGM + YAML, PNG, OctoMap .bt). Every file is written atomically.
+// summary.json, and for run 0 the last episode's trajectories and radar scans (NPY), the final
+// Q-tables (NPY) and the beliefs (ROS map PGM + YAML, PNG, OctoMap .bt). Every file is written
+// atomically.
 #pragma once
 
 #include <string>

@@ -75,9 +75,15 @@ class RayScene {
   /// (b − a)/|b − a|, t_far_m = |b − a| (spec §3, the UAV–target line of sight).
   bool Occluded(const Ray& ray) const;
 
+  /// How rays of a batch relate, a hint to Embree (RTC_INTERSECT_CONTEXT_FLAG_COHERENT): a
+  /// radar fan's 16-ray tiles are coherent (neighbouring directions from one origin), which
+  /// makes a traced scan about 1.8 × faster (docs/performance.md); random rays are not.
+  enum class Coherence { kIncoherent, kCoherent };
   /// ClosestHit for every ray, traced in 16-wide Embree packets (rtcIntersect16); a last,
-  /// partial packet is masked. hits.size() must equal rays.size(). Results equal ClosestHit's.
-  void ClosestHits(std::span<const Ray> rays, std::span<Hit> hits) const;
+  /// partial packet is masked. hits.size() must equal rays.size(). Results equal ClosestHit's
+  /// whatever the coherence hint.
+  void ClosestHits(std::span<const Ray> rays, std::span<Hit> hits,
+                   Coherence coherence = Coherence::kIncoherent) const;
   /// Occluded for every ray (rtcOccluded16): occluded[i] = 1 or 0. Sizes must agree.
   void Occlusions(std::span<const Ray> rays, std::span<uint8_t> occluded) const;
 

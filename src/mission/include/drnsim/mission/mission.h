@@ -4,6 +4,7 @@
 // depends on nothing but (world, config, run).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -34,6 +35,25 @@ struct RunResult {
   int64_t uav_steps = 0;
   int64_t obstacle_hits = 0;  ///< blocked moves penalised (spec §5)
   int64_t refused_moves = 0;  ///< moves refused because another UAV held the cell
+  // Flight mode only (docs/flight.md).
+  int64_t physics_steps = 0;    ///< Bullet steps over all episodes
+  int64_t flight_timeouts = 0;  ///< mission steps in which some UAV did not arrive in time
+  int64_t wall_collisions = 0;  ///< contact events UAV–building (onsets, see FlightCollision)
+  int64_t uav_collisions = 0;   ///< contact events UAV–UAV
+  double max_impulse_ns = 0;    ///< largest contact impulse seen (N·s)
+};
+
+/// One collision of flight mode: the onset of a contact between a UAV and the building or
+/// another UAV (the first physics step of a run of consecutive steps in which the pair carried
+/// an impulse); its position and impulse are those of that first step's strongest point.
+struct FlightCollision {
+  int episode = 0;
+  int step = 0;    ///< mission step (1-based)
+  double t_s = 0;  ///< simulated time since the episode began (s)
+  int uav = 0;
+  int other = -1;  ///< the other UAV, or −1 for the building
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  double impulse_ns = 0;
 };
 
 /// The full picture of a run's last episode and final tables (written for run 0).
@@ -53,6 +73,18 @@ struct RunArtifacts {
     std::vector<double> range_m;
   };
   std::vector<std::vector<Scan>> scans;
+  /// Flight mode: the last episode's poses at the physics rate (every
+  /// config.flight_trajectory_every-th physics step, and every step's end), and when each
+  /// mission step ended.
+  struct FlightSample {
+    double t_s = 0;  ///< since the episode began
+    int uav = 0;
+    Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+    double yaw_deg = 0;
+  };
+  std::vector<FlightSample> flight_samples;
+  std::vector<double> flight_step_end_s;    ///< [step 1..K] time at which the step ended (s)
+  std::vector<FlightCollision> collisions;  ///< every collision of the run, all episodes
 };
 
 /// Runs Monte Carlo run `run`. `artifacts` (optional) receives the last episode's details.

@@ -24,6 +24,10 @@ enum class Arrival {
   kHover,     ///< a UAV at SNR ≥ ζ hovers (terminal); success = step the last one arrives
 };
 
+/// How UAVs move and sense (docs/flight.md): on the grid (cached sensing at cell centres and
+/// axis headings) or as Bullet rigid bodies sensing at their true poses.
+enum class Mode { kGrid, kFlight };
+
 /// Task assignment with several targets (spec §6).
 enum class Assignment { kMab, kMaxRssi, kRandom };
 
@@ -38,6 +42,10 @@ struct MissionConfig {
   int uavs = 2;        ///< M: the first M starts of the scene
   uint64_t seed = 1;   ///< run r draws only from streams keyed by (seed, r, ...)
   int threads = 0;     ///< 0 = all cores (results do not depend on it)
+  Mode mode = Mode::kGrid;
+  /// Flight mode: write every n-th physics step of the last episode's trajectory (1 = the
+  /// physics rate).
+  int flight_trajectory_every = 1;
 
   learning::CooperationParams cooperation{learning::CooperationScheme::kCentralized};
   learning::QLearningParams q;    ///< α = 0.99, γ = 0.9 (spec §5)
@@ -78,6 +86,7 @@ MissionConfig LoadMissionConfig(const std::string& path, const std::vector<std::
 std::string MissionConfigYaml(const MissionConfig& c, const std::string& scene);
 
 const char* ToString(Arrival a);
+const char* ToString(Mode m);
 const char* ToString(IsEpisodes e);
 const char* ToString(Assignment a);
 

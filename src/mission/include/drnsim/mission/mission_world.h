@@ -26,8 +26,11 @@ struct MissionWorld {
   std::unique_ptr<grid::Traversability> traversability;
   scene::RadarParams radar;  ///< the scene's, with the config's range
   std::unique_ptr<sensing::RadarModel> radar_model;
+  /// Grid mode only (null in flight mode, which traces every scan at the true pose).
   std::unique_ptr<sensing::RadarCache> radar_cache;
   std::unique_ptr<sensing::LosCache> los;
+  /// UAV–target links from any position (flight mode measures at the true pose).
+  std::unique_ptr<sensing::LinkTracer> links;
   std::vector<sensing::RadioConstants> radio;  ///< per target
   mapping::MappingParams mapping;              ///< with r_free resolved
   std::unique_ptr<mapping::BeamFootprintCache> footprints;

@@ -38,70 +38,18 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
+#include "drnsim/scene/flight_params.h"
 #include "drnsim/scene/triangle_soup.h"
 
 namespace drnsim::physics {
 
-/// Parameters of the UAV bodies and their controller. Units in the names; defaults are choices
-/// (a small indoor quadrotor in a guard cage), not from the paper.
-struct FlightParams {
-  /// m, the body's mass (kg).
-  double mass_kg = 1.0;
-  /// r, the collision sphere's radius (m); spec §5's 0.2 m.
-  double radius_m = 0.2;
-  /// c, linear air drag: force −c·v on the body (N·s/m). The controller feeds c·v_des forward,
-  /// so at cruise drag is cancelled and in transients it adds damping.
-  double linear_drag_ns_per_m = 0.1;
-  /// a_max, the largest commanded acceleration on top of hover thrust (m/s²): the thrust's
-  /// horizontal authority. Total thrust ≤ m·(g + a_max) + c·v_max.
-  double max_accel_mps2 = 4.0;
-  /// v_max, the largest speed of the velocity set-point (m/s).
-  double max_speed_mps = 1.5;
-  /// a_brake, deceleration the set-point plans for when closing on the target (m/s²); ≤ a_max
-  /// so that the velocity loop has headroom to follow it.
-  double braking_accel_mps2 = 2.0;
-  /// k_p, position gain: the velocity set-point per metre of error (1/s).
-  double position_gain_per_s = 3.0;
-  /// k_v, velocity gain: the commanded acceleration per m/s of velocity error (1/s). 4·k_p is
-  /// critical damping; k_v / physics_rate_hz must stay ≤ 0.5 for the discrete loop.
-  double velocity_gain_per_s = 12.0;
-  /// Physics steps per simulated second (Hz); the step is 1 / physics_rate_hz. Two UAVs closing
-  /// at v_max must not cover more than the contact look-ahead (20 mm) in one step:
-  /// physics_rate_hz ≥ 2 · v_max / 0.02 m (150 Hz for the default v_max).
-  double physics_rate_hz = 240.0;
-  /// A UAV has arrived when its centre is within this distance of its target (m) …
-  double arrival_tolerance_m = 0.05;
-  /// … and its speed is at most this (m/s).
-  double arrival_speed_mps = 0.05;
-  /// StepUntilArrived gives up after this much simulated time (s).
-  double step_timeout_s = 5.0;
-  /// Largest yaw rate (degrees/s). The yaw turns toward the direction of travel (the horizontal
-  /// direction to the target) at this rate.
-  double max_yaw_rate_dps = 360.0;
-  /// Within this horizontal distance of its target a UAV holds its yaw (m): the direction to a
-  /// target that is nearly reached is noise, and the final yaw is the direction of the move.
-  double yaw_hold_distance_m = 0.1;
-  /// g, gravity's magnitude (m/s², along −z); the controller compensates it.
-  double gravity_mps2 = 9.81;
-  /// Coulomb friction coefficient of a UAV's cage against the building (UAV–UAV: its square).
-  double friction = 0.3;
-  /// Restitution of a UAV against the building, in [0, 1] (UAV–UAV: its square). 0 = a contact
-  /// stops the approach without a bounce.
-  double restitution = 0.0;
-
-  /// The fixed time step 1 / physics_rate_hz (s).
-  double time_step_s() const { return 1.0 / physics_rate_hz; }
-
-  /// Throws InputError naming the key ("flight.mass_kg", …) when a value is out of range: every
-  /// value finite; mass, radius, max_accel, max_speed, braking_accel, gains, rate, tolerance,
-  /// arrival speed, timeout and yaw rate > 0; drag, gravity, friction, yaw_hold_distance ≥ 0;
-  /// restitution in [0, 1]; braking_accel ≤ max_accel; velocity_gain / rate ≤ 0.5;
-  /// 2 · max_speed / rate ≤ FlightWorld::kContactLookahead_m; step_timeout · rate ≤ 1e9 steps.
-  void Validate() const;
-};
+/// The UAV bodies' and controller's parameters live in the scene (a scene file's `flight:`
+/// section, docs/scene-format.md).
+using FlightParams = scene::FlightParams;
 
 /// The state of one UAV.
 struct FlightState {
@@ -159,7 +107,7 @@ class FlightWorld {
   /// triangles, so that a UAV's contact with a wall is seen before it touches — a speculative
   /// contact the solver closes exactly instead of a penetration it pushes back out. A UAV stops
   /// at exactly r from a wall (float rounding), as CollisionWorld's margin-0 geometry implies.
-  static constexpr double kContactLookahead_m = 0.02;
+  static constexpr double kContactLookahead_m = scene::kFlightContactLookahead_m;
 
   /// Builds the world from the soup (copied: the soup need not outlive it). Throws InputError if
   /// `params` fails Validate(). An empty soup gives a world without a building.
@@ -175,6 +123,9 @@ class FlightWorld {
   /// 0..M−1 in order of addition. A sphere placed in penetration is pushed out by the solver.
   int AddUav(const Eigen::Vector3d& position_m, double yaw_rad = 0.0);
   int num_uavs() const;
+  /// Puts UAV `uav` at rest at `position_m` with heading `yaw_rad` and makes that its target
+  /// (an episode reset, spec §5; not a motion: no contact is resolved on the way).
+  void ResetUav(int uav, const Eigen::Vector3d& position_m, double yaw_rad);
 
   /// Commands UAV `uav` to fly to `target_m` (a cell centre at the flight altitude) and hover
   /// there. Takes effect from the next step.
@@ -189,6 +140,9 @@ class FlightWorld {
   /// steps) if all have arrived already. UAVs never commanded count too: they must hold their
   /// positions.
   FlightResult StepUntilArrived();
+  /// The same, calling `after_step()` after every physics step (e.g. to record trajectories at
+  /// the physics rate).
+  FlightResult StepUntilArrived(const std::function<void()>& after_step);
   /// Whether UAV `uav` is within tolerance of its target and slow now.
   bool Arrived(int uav) const;
 

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "drnsim/scene/flight_params.h"
+
 namespace drnsim::scene {
 
 /// Where a value came from, so later checks (a UAV start inside a wall, found only once the
@@ -138,6 +140,8 @@ struct SceneSpec {
   std::vector<PointScatterer> scatterers;
   RadioParams radio;
   RadarParams radar;
+  /// Flight mode's bodies and controller (the `flight:` section); radius_m = uav_radius_m.
+  FlightParams flight;
 
   const MaterialSpec& Material(const std::string& name) const;  ///< falls back to "default"
 };
