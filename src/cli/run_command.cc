@@ -82,11 +82,11 @@ void AddRunCommand(CLI::App& app) {
     if (!args->quiet)
       fmt::print(stderr,
                  "drnsim run: scene {}, M = {}, {}, eta = {}, xi = {}/{}, N_MC = {}, "
-                 "N_ep = {}, K = {}, radar {} m noise {}\n",
+                 "N_ep = {}, K = {}, radar {} m noise {}, {} mode\n",
                  model->spec().name, config.uavs, learning::ToString(config.cooperation.scheme),
                  config.reward.eta, config.reward.xi1, config.reward.xi2, config.mc_runs,
                  config.episodes, config.steps, config.radar_range_m,
-                 config.radar_noise ? "on" : "off");
+                 config.radar_noise ? "on" : "off", mission::ToString(config.mode));
     auto world = mission::BuildMissionWorld(model, config);
     experiment::MonteCarloOptions opt;
     opt.out_dir = out;

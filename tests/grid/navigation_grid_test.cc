@@ -18,35 +18,15 @@
 #include "drnsim/core/error.h"
 #include "drnsim/grid/box_triangle.h"
 
+#include "test_support.h"
+
 namespace drnsim::grid {
 namespace {
 
 using Eigen::Vector2d;
 using Eigen::Vector3f;
 
-// The paper-single plan of spec §2; the first line is the top row (y = 19).
-const std::vector<std::string> kPaperSingle = {
-    "####################",  //
-    "#.......#..........#",  //
-    "#.......#..........#",  //
-    "#.......#.....S....#",  //
-    "#.......#..........#",  //
-    "#.......#..........#",  //
-    "#.......######..####",  //
-    "#..................#",  //
-    "#..................#",  //
-    "#####..#####.......#",  //
-    "#..........#....D..#",  //
-    "#..C.......#.......#",  //
-    "#..........#...#####",  //
-    "#..........#.......#",  //
-    "#..................#",  //
-    "#..................#",  //
-    "#..................#",  //
-    "#..A...........B...#",  //
-    "#..................#",  //
-    "####################",  //
-};
+const std::vector<std::string>& kPaperSingle = test::PaperSinglePlan();
 
 char PlanAt(const std::vector<std::string>& plan, int x, int y) {
   return plan[plan.size() - 1 - static_cast<size_t>(y)][static_cast<size_t>(x)];

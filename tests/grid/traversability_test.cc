@@ -10,32 +10,12 @@
 
 #include "drnsim/physics/collision_world.h"
 
+#include "test_support.h"
+
 namespace drnsim::grid {
 namespace {
 
-// The paper-single plan of spec §2; the first line is the top row (y = 19).
-const std::vector<std::string> kPlan = {
-    "####################",  //
-    "#.......#..........#",  //
-    "#.......#..........#",  //
-    "#.......#.....S....#",  //
-    "#.......#..........#",  //
-    "#.......#..........#",  //
-    "#.......######..####",  //
-    "#..................#",  //
-    "#..................#",  //
-    "#####..#####.......#",  //
-    "#..........#....D..#",  //
-    "#..C.......#.......#",  //
-    "#..........#...#####",  //
-    "#..........#.......#",  //
-    "#..................#",  //
-    "#..................#",  //
-    "#..................#",  //
-    "#..A...........B...#",  //
-    "#..................#",  //
-    "####################",  //
-};
+const std::vector<std::string>& kPlan = test::PaperSinglePlan();
 
 bool IsWall(int x, int y) {
   return kPlan[kPlan.size() - 1 - static_cast<size_t>(y)][static_cast<size_t>(x)] == '#';

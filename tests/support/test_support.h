@@ -8,8 +8,36 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace drnsim::test {
+
+// The paper-single plan of spec §2; the first line is the top row (y = 19).
+inline const std::vector<std::string>& PaperSinglePlan() {
+  static const std::vector<std::string> plan = {
+      "####################",  //
+      "#.......#..........#",  //
+      "#.......#..........#",  //
+      "#.......#.....S....#",  //
+      "#.......#..........#",  //
+      "#.......#..........#",  //
+      "#.......######..####",  //
+      "#..................#",  //
+      "#..................#",  //
+      "#####..#####.......#",  //
+      "#..........#....D..#",  //
+      "#..C.......#.......#",  //
+      "#..........#...#####",  //
+      "#..........#.......#",  //
+      "#..................#",  //
+      "#..................#",  //
+      "#..................#",  //
+      "#..A...........B...#",  //
+      "#..................#",  //
+      "####################",  //
+  };
+  return plan;
+}
 
 inline std::string SourceDir() { return DRNSIM_SOURCE_DIR; }
 
