@@ -13,6 +13,9 @@
 //     before it is timed.
 //   - BM_IsNaive: IS with an O(N²) nearest-same-class search over all cells instead of the
 //     distance transforms; checked against ComputeImageSimilarity (the same four terms).
+//   - BM_IsReference: the evaluator's previous algorithm (classification, two-pass raster
+//     transforms, four means) from the public functions; checked against the evaluator.
+//     BM_IsPaired alternates the two in one benchmark.
 //
 // Scans are made without the radar: each beam returns 1 µm past the entry range of the first
 // truly occupied cell its axis crosses (no return past the max range), so footprints are as
@@ -23,6 +26,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <ctime>
 #include <numbers>
 #include <random>
 #include <span>
@@ -420,8 +424,9 @@ void SetIsCounters(benchmark::State& state, const Fixture& f, const IsInput& in)
 }
 
 // One IS evaluation of the team map against the ground truth through ImageSimilarityEvaluator
-// (the IS-vs-time path: the truth's transforms are kept; classify the log-odds, 2 distance
-// transforms of the estimate, 4 means).
+// (the IS-vs-time path: what depends on the truth is kept; one pass classifies the log-odds and
+// sums the estimate → truth terms, then the two separable 16-bit transforms of the estimate with
+// the truth → estimate sums fused into their last pass).
 void BM_IsEvaluator(benchmark::State& state) {
   Fixture& f = Get(static_cast<int>(state.range(0)));
   const IsInput& in = GetIsInput(static_cast<int>(state.range(0)));
@@ -430,6 +435,106 @@ void BM_IsEvaluator(benchmark::State& state) {
   SetIsCounters(state, f, in);
 }
 BENCHMARK(BM_IsEvaluator)->Arg(0)->Arg(120)->Arg(200)->Unit(benchmark::kMicrosecond);
+
+/// The reference of BM_IsEvaluator: the evaluator's previous algorithm, from the public
+/// functions — ClassifyLogOdds, then per class MeanDistanceToClass over the truth's transform,
+/// ManhattanDistanceTransform of the estimate (two raster passes, int32) and
+/// MeanDistanceToClass over it; the truth's transforms are kept, as in the evaluator.
+struct RasterIs {
+  explicit RasterIs(const grid::NavigationGrid& g)
+      : w(g.width()),
+        h(g.height()),
+        truth(g.occupancy()),
+        classes(truth.size()),
+        est_dt(truth.size()) {
+    for (uint8_t c = mapping::kClassFree; c <= mapping::kClassOccupied; ++c) {
+      truth_dt[c].resize(truth.size());
+      mapping::ManhattanDistanceTransform(w, h, truth, c, truth_dt[c]);
+    }
+  }
+  mapping::ImageSimilarity Evaluate(std::span<const double> log_odds) {
+    mapping::ClassifyLogOdds(log_odds, classes);
+    double d[2][2];
+    for (uint8_t c = mapping::kClassFree; c <= mapping::kClassOccupied; ++c) {
+      d[c][0] = mapping::MeanDistanceToClass(w, h, classes, c, truth_dt[c]);
+      mapping::ManhattanDistanceTransform(w, h, classes, c, est_dt);
+      d[c][1] = mapping::MeanDistanceToClass(w, h, truth, c, est_dt);
+    }
+    mapping::ImageSimilarity is;
+    is.free_est_to_true = d[0][0];
+    is.free_true_to_est = d[0][1];
+    is.occupied_est_to_true = d[1][0];
+    is.occupied_true_to_est = d[1][1];
+    return is;
+  }
+  int w, h;
+  std::vector<uint8_t> truth, classes;
+  std::vector<int32_t> truth_dt[2], est_dt;
+};
+
+bool SameTerms(const mapping::ImageSimilarity& a, const mapping::ImageSimilarity& b) {
+  return a.free_est_to_true == b.free_est_to_true && a.free_true_to_est == b.free_true_to_est &&
+         a.occupied_est_to_true == b.occupied_est_to_true &&
+         a.occupied_true_to_est == b.occupied_true_to_est;
+}
+
+void BM_IsReference(benchmark::State& state) {
+  Fixture& f = Get(static_cast<int>(state.range(0)));
+  const IsInput& in = GetIsInput(static_cast<int>(state.range(0)));
+  RasterIs ref(f.grid);
+  mapping::ImageSimilarityEvaluator eval(f.grid);
+  if (!SameTerms(ref.Evaluate(in.fused), eval.EvaluateLogOdds(in.fused))) {
+    state.SkipWithError("the raster reference differs from ImageSimilarityEvaluator");
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(ref.Evaluate(in.fused).total());
+  SetIsCounters(state, f, in);
+}
+BENCHMARK(BM_IsReference)->Arg(0)->Arg(120)->Arg(200)->Unit(benchmark::kMicrosecond);
+
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// BM_IsEvaluator and BM_IsReference alternated inside one benchmark (batches of 8, each timed
+// in thread CPU time), so that the host's drift cancels out of the ratio. Counters:
+// evaluator_us and reference_us per evaluation, speedup = reference / evaluator.
+void BM_IsPaired(benchmark::State& state) {
+  Fixture& f = Get(static_cast<int>(state.range(0)));
+  const IsInput& in = GetIsInput(static_cast<int>(state.range(0)));
+  RasterIs ref(f.grid);
+  mapping::ImageSimilarityEvaluator eval(f.grid);
+  constexpr int kBatch = 8;
+  double fast_s = 0, ref_s = 0;
+  auto run_fast = [&] {
+    const double t0 = ThreadCpuSeconds();
+    for (int b = 0; b < kBatch; ++b) benchmark::DoNotOptimize(eval.EvaluateLogOdds(in.fused));
+    fast_s += ThreadCpuSeconds() - t0;
+  };
+  auto run_ref = [&] {
+    const double t0 = ThreadCpuSeconds();
+    for (int b = 0; b < kBatch; ++b) benchmark::DoNotOptimize(ref.Evaluate(in.fused));
+    ref_s += ThreadCpuSeconds() - t0;
+  };
+  int64_t round = 0;
+  for (auto _ : state) {
+    if (round++ % 2 == 0) {
+      run_fast();
+      run_ref();
+    } else {
+      run_ref();
+      run_fast();
+    }
+  }
+  const double n = static_cast<double>(state.iterations()) * kBatch;
+  state.counters["evaluator_us"] = 1e6 * fast_s / n;
+  state.counters["reference_us"] = 1e6 * ref_s / n;
+  state.counters["speedup"] = ref_s / fast_s;
+  SetLabel(state, f);
+}
+BENCHMARK(BM_IsPaired)->Arg(120)->Unit(benchmark::kMicrosecond);
 
 // One IS from scratch, ComputeImageSimilarity on the two class maps: allocates its scratch and
 // also transforms the truth (4 distance transforms, 4 means).
@@ -444,7 +549,7 @@ void BM_IsCompute(benchmark::State& state) {
 }
 BENCHMARK(BM_IsCompute)->Arg(0)->Arg(120)->Arg(200)->Unit(benchmark::kMicrosecond);
 
-// The stages of one BM_IsEvaluator evaluation, on their own (range(1): 0 ClassifyLogOdds of the
+// The stages of one BM_IsReference evaluation, on their own (range(1): 0 ClassifyLogOdds of the
 // team map, 1 one ManhattanDistanceTransform of the estimate, 2 one MeanDistanceToClass). An
 // evaluation is 1 classification + 2 transforms + 4 means.
 void BM_IsStage(benchmark::State& state) {

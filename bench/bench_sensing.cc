@@ -1,13 +1,16 @@
 // Radar benchmarks (docs/performance.md, "Sensing (radar)"): traced scans of the full ray fan
 // beside the bare Embree rate of the very same rays (RayScene::ClosestHits alone), cached
-// noisy scans, the noise draw alone, and the cache build.
+// noisy scans beside the scalar one-bin-at-a-time draw (alone and interleaved in one
+// benchmark), the noise kernels, the noise draw alone, and the cache build.
 //
 // Scene: scenes/willowgarage.yaml when it exists, else paper-single. Cached scans always use
 // paper-single (a willowgarage cache is ≈ 8 k cells × 4 headings × 10 KB).
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -103,7 +106,8 @@ void BM_RadarBareRays(benchmark::State& state) {
 }
 BENCHMARK(BM_RadarBareRays)->Unit(benchmark::kMillisecond);
 
-// A cached noisy scan: the cached noiseless matrix + the exact noise draw of every bin.
+// A cached noisy scan: the cached noiseless matrix + the exact noise draw of every bin (the
+// whole 25 × 50 matrix, kAuto kernel), cycling over free cells and the four headings.
 void BM_RadarCachedNoisyScan(benchmark::State& state) {
   const CachedSetup& c = Cached();
   const auto& free = c.model->grid().free_cells();
@@ -117,11 +121,126 @@ void BM_RadarCachedNoisyScan(benchmark::State& state) {
     ++i;
   }
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel("paper-single, items = scans");
+  state.SetLabel(std::string("paper-single, items = scans, kernel ") +
+                 (NoiseKernelAvailable(NoiseKernel::kAvx2) ? "avx2" : "portable"));
 }
 BENCHMARK(BM_RadarCachedNoisyScan)->Unit(benchmark::kMicrosecond);
 
-// The noise draw alone on a noise-only matrix and on a cached scene matrix.
+// The reference: the same cached matrices drawn one bin at a time (NoiseKernel::kScalar: a
+// ziggurat normal, Marsaglia–Tsang and a square root per bin, in bin order, the stream in
+// registers), i.e. how AddRadarNoise drew before the block kernels.
+void ScalarNoisyScan(const RadarNoise& noise, std::span<const double> clean, RandomStream& rng,
+                     std::span<double> out) {
+  noise.Add(clean, rng, out, NoiseKernel::kScalar);
+}
+
+// The noise draw of the cached matrices through one kernel (range(0): 0 avx2, 1 portable,
+// 2 the scalar reference above); the same cells and headings as BM_RadarCachedNoisyScan.
+void BM_NoiseKernel(benchmark::State& state) {
+  const CachedSetup& c = Cached();
+  const int which = static_cast<int>(state.range(0));
+  if (which == 0 && !NoiseKernelAvailable(NoiseKernel::kAvx2)) {
+    state.SkipWithError("no AVX2 on this CPU");
+    return;
+  }
+  const RadarNoise noise(c.radar->params());
+  const auto& free = c.model->grid().free_cells();
+  std::vector<double> out(c.cache->matrix_size());
+  RandomStream rng(3, {0, 0, static_cast<uint64_t>(StreamPurpose::kRadarNoise)});
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto clean = c.cache->Noiseless(free[i % free.size()], static_cast<int>(i % 4));
+    if (which == 2)
+      ScalarNoisyScan(noise, clean, rng, out);
+    else
+      noise.Add(clean, rng, out, which == 0 ? NoiseKernel::kAvx2 : NoiseKernel::kPortable);
+    benchmark::DoNotOptimize(out.data());
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(which == 0   ? "avx2, items = scans"
+                 : which == 1 ? "portable, items = scans"
+                              : "scalar reference, items = scans");
+}
+BENCHMARK(BM_NoiseKernel)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// This thread's CPU time (s).
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// BM_RadarCachedNoisyScan and the scalar reference alternated inside one benchmark (batches of
+// 16 scans, each timed in thread CPU time), so that the host's drift cancels out of the ratio.
+// Counters: scan_us and reference_us per scan, and speedup = reference / scan.
+void BM_NoisyScanPaired(benchmark::State& state) {
+  const CachedSetup& c = Cached();
+  const RadarNoise noise(c.radar->params());
+  const auto& free = c.model->grid().free_cells();
+  RadarScratch scratch;
+  std::vector<double> out(c.cache->matrix_size());
+  RandomStream rng(4, {0, 0, static_cast<uint64_t>(StreamPurpose::kRadarNoise)});
+  double fast_s = 0, ref_s = 0;
+  size_t i = 0, j = 0;
+  constexpr int kBatch = 16;
+  auto run_fast = [&] {
+    const double t0 = ThreadCpuSeconds();
+    for (int b = 0; b < kBatch; ++b, ++i) {
+      c.cache->NoisyScan(free[i % free.size()], 90.0 * (i % 4), rng, scratch, out);
+      benchmark::DoNotOptimize(out.data());
+    }
+    fast_s += ThreadCpuSeconds() - t0;
+  };
+  auto run_ref = [&] {
+    const double t0 = ThreadCpuSeconds();
+    for (int b = 0; b < kBatch; ++b, ++j) {
+      ScalarNoisyScan(noise, c.cache->Noiseless(free[j % free.size()], static_cast<int>(j % 4)),
+                      rng, out);
+      benchmark::DoNotOptimize(out.data());
+    }
+    ref_s += ThreadCpuSeconds() - t0;
+  };
+  int64_t round = 0;
+  for (auto _ : state) {
+    if (round++ % 2 == 0) {
+      run_fast();
+      run_ref();
+    } else {
+      run_ref();
+      run_fast();
+    }
+  }
+  const double scans = static_cast<double>(state.iterations()) * kBatch;
+  state.counters["scan_us"] = 1e6 * fast_s / scans;
+  state.counters["reference_us"] = 1e6 * ref_s / scans;
+  state.counters["speedup"] = ref_s / fast_s;
+  state.SetLabel("paper-single, 16 + 16 scans per iteration");
+}
+BENCHMARK(BM_NoisyScanPaired)->Unit(benchmark::kMicrosecond);
+
+// What a noisy grid-mode step spends in the radar: the cached noisy scan + its scan vector.
+void BM_RadarNoisyScanVector(benchmark::State& state) {
+  const CachedSetup& c = Cached();
+  const auto& free = c.model->grid().free_cells();
+  RadarScratch scratch;
+  std::vector<double> out(c.cache->matrix_size());
+  ScanVector v;
+  RandomStream rng(5, {0, 0, static_cast<uint64_t>(StreamPurpose::kRadarNoise)});
+  size_t i = 0;
+  for (auto _ : state) {
+    c.cache->NoisyScan(free[i % free.size()], 90.0 * (i % 4), rng, scratch, out);
+    ComputeScanVector(c.radar->params(), out, v);
+    benchmark::DoNotOptimize(v.range_m.data());
+    ++i;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel("paper-single, items = scans");
+}
+BENCHMARK(BM_RadarNoisyScanVector)->Unit(benchmark::kMicrosecond);
+
+// The noise draw alone (AddRadarNoise, including its per-call set-up) on a noise-only matrix
+// and on a cached scene matrix.
 void BM_AddRadarNoise(benchmark::State& state) {
   const CachedSetup& c = Cached();
   const auto clean = state.range(0) ? c.cache->Noiseless(c.model->grid().free_cells()[100], 0)

@@ -18,6 +18,7 @@
 #include "drnsim/mission/mission.h"
 #include "drnsim/physics/collision_world.h"
 #include "drnsim/scene/scene_file.h"
+#include "drnsim/sensing/radar_noise.h"
 
 namespace drnsim::cli {
 namespace {
@@ -106,11 +107,17 @@ void AddBenchCommand(CLI::App& app) {
     const double rays = double(scratch.rays.size());
     out.push_back({"radar_traced_rays_per_s", rays / scan_s / 1e6, "M rays/s", rays / bare_s / 1e6,
                    "bare Embree ClosestHits on the same rays (target ratio >= 0.7)", false, 0.7});
-    note("cached noisy scan");
+    note("cached noisy scan vs the scalar one-bin-at-a-time draw");
     RandomStream rng(1, {uint64_t(StreamPurpose::kRadarNoise)});
     double noisy_s = SecondsPerCall(
         [&] { world->radar_cache->NoisyScan(cell, 0.0, rng, scratch, energy); }, min_s);
     out.push_back({"radar_cached_noisy_scan", noisy_s * 1e6, "us", 10, "target", true});
+    const sensing::RadarNoise radar_noise(world->radar);
+    const auto clean = world->radar_cache->Noiseless(cell, 0);
+    double scalar_s = SecondsPerCall(
+        [&] { radar_noise.Add(clean, rng, energy, sensing::NoiseKernel::kScalar); }, min_s);
+    out.push_back({"radar_noisy_scan_scalar_draw", scalar_s * 1e6, "us", noisy_s * 1e6,
+                   "the cached noisy scan (ratio = its speed-up, target ratio >= 1)", false});
 
     // 3. Mapping: a belief update and an IS evaluation.
     note("belief update and IS");
@@ -127,8 +134,57 @@ void AddBenchCommand(CLI::App& app) {
     out.push_back({"belief_update", upd_s * 1e6, "us", 2, "target", true});
     mapping::ImageSimilarityEvaluator is(g);
     double is_s = SecondsPerCall([&] { (void)is.EvaluateLogOdds(belief.log_odds()); }, min_s);
-    out.push_back(
-        {"image_similarity_20x20", is_s * 1e6, "us", 100, "target (120 x 100 grid)", true});
+    out.push_back({"image_similarity_20x20", is_s * 1e6, "us", 100,
+                   "the 120 x 100 target (for scale)", true});
+    // IS on 120 x 100 (the target's grid, willowgarage's size at 0.5 m): an office of 10 x 10
+    // rooms against a partly known, partly wrong estimate; beside the raster reference (the
+    // previous algorithm: classify, two-pass int32 transforms, four means).
+    {
+      const int w = 120, h = 100;
+      std::vector<uint8_t> truth(size_t(w * h));
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const bool border = x == 0 || y == 0 || x == w - 1 || y == h - 1;
+          const bool vx = x % 12 == 0 && y % 10 != 4 && y % 10 != 5;
+          const bool hy = y % 10 == 0 && x % 12 != 5 && x % 12 != 6;
+          truth[size_t(y * w + x)] =
+              border || vx || hy ? mapping::kClassOccupied : mapping::kClassFree;
+        }
+      RandomStream er(1, {uint64_t(StreamPurpose::kTest)});
+      std::vector<double> est(truth.size());
+      for (size_t i = 0; i < est.size(); ++i) {
+        const double r = er.Uniform01();
+        const double sure = truth[i] == mapping::kClassOccupied ? 2.0 : -2.0;
+        est[i] = r < 0.3 ? 0.0 : r < 0.35 ? -sure : sure;  // 30 % unknown, 5 % wrong
+      }
+      mapping::ImageSimilarityEvaluator is120(w, h, truth);
+      double is120_s = SecondsPerCall([&] { (void)is120.EvaluateLogOdds(est); }, min_s);
+      out.push_back({"image_similarity_120x100", is120_s * 1e6, "us", 100, "target", true});
+      std::vector<int32_t> truth_dt[2], est_dt(truth.size());
+      std::vector<uint8_t> classes(truth.size());
+      for (uint8_t c = 0; c < 2; ++c) {
+        truth_dt[c].resize(truth.size());
+        mapping::ManhattanDistanceTransform(w, h, truth, c, truth_dt[c]);
+      }
+      auto raster = [&] {
+        mapping::ClassifyLogOdds(est, classes);
+        double d[2][2];
+        for (uint8_t c = 0; c < 2; ++c) {
+          d[c][0] = mapping::MeanDistanceToClass(w, h, classes, c, truth_dt[c]);
+          mapping::ManhattanDistanceTransform(w, h, classes, c, est_dt);
+          d[c][1] = mapping::MeanDistanceToClass(w, h, truth, c, est_dt);
+        }
+        return d[0][0] + d[0][1] + (d[1][0] + d[1][1]);  // ImageSimilarity::total()'s order
+      };
+      if (raster() != is120.EvaluateLogOdds(est).total())
+        note("warning: the raster reference and the evaluator disagree");
+      volatile double sink = 0;
+      double raster_s = SecondsPerCall([&] { sink = raster(); }, min_s);
+      (void)sink;
+      out.push_back({"image_similarity_120x100_raster_reference", raster_s * 1e6, "us",
+                     is120_s * 1e6,
+                     "image_similarity_120x100 (ratio = its speed-up, target ratio >= 1)", false});
+    }
 
     // 4. One Q step: ε-greedy choice and eq. 8 update.
     learning::QTable q(1, g.num_cells());

@@ -14,6 +14,8 @@
 namespace drnsim::sensing {
 
 int AxisHeadingIndex(double heading_deg) {
+  for (int k = 0; k < kNumAxisHeadings; ++k)  // the usual case, without fmod
+    if (heading_deg == 90.0 * k) return k;
   double h = std::fmod(heading_deg, 360.0);
   if (h < 0) h += 360.0;
   for (int k = 0; k <= kNumAxisHeadings; ++k)
@@ -41,6 +43,7 @@ RadarCache RadarCache::Build(const RadarModel& model, const grid::NavigationGrid
   RadarCache cache;
   cache.model_ = &model;
   cache.grid_ = &grid;
+  cache.noise_ = RadarNoise(model.params());
   cache.matrix_size_ = model.matrix_size();
   cache.slot_.assign(static_cast<size_t>(grid.num_cells()), -1);
   const auto& free = grid.free_cells();
@@ -94,10 +97,10 @@ void RadarCache::NoisyScan(grid::CellId c, double heading_deg, RandomStream& rng
   DRNSIM_DEMAND(out.size() == matrix_size_);
   const int k = AxisHeadingIndex(heading_deg);
   if (k >= 0 && cached(c)) {
-    AddRadarNoise(model_->params(), Noiseless(c, k), rng, out);
+    noise_.Add(Noiseless(c, k), rng, out);
   } else {
     NoiselessScan(c, heading_deg, scratch, out);
-    AddRadarNoise(model_->params(), out, rng, out);
+    noise_.Add(out, rng, out);
   }
 }
 

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "drnsim/core/random.h"
@@ -45,6 +47,26 @@ double KsDistance(std::vector<double> x, Cdf cdf) {
     d = std::max({d, std::abs(f - i / n), std::abs(f - (i + 1) / n)});
   }
   return d;
+}
+
+// Pearson's χ² of a sample against a CDF over the cells [edge_k, edge_k+1) (the outer cells
+// open-ended); returns the statistic and sets `dof`.
+template <class Cdf>
+double ChiSquare(const std::vector<double>& x, const std::vector<double>& edges, Cdf cdf,
+                 int& dof) {
+  std::vector<double> count(edges.size() + 1, 0.0);
+  for (double v : x)
+    ++count[static_cast<size_t>(std::upper_bound(edges.begin(), edges.end(), v) - edges.begin())];
+  double stat = 0, prev = 0;
+  for (size_t k = 0; k <= edges.size(); ++k) {
+    const double next = k < edges.size() ? cdf(edges[k]) : 1.0;
+    const double expected = (next - prev) * static_cast<double>(x.size());
+    prev = next;
+    EXPECT_GT(expected, 20.0) << "cell " << k;
+    stat += (count[k] - expected) * (count[k] - expected) / expected;
+  }
+  dof = static_cast<int>(edges.size());
+  return stat;
 }
 
 // The literal definition of a noisy bin (eq. 29): Σ_p |√(E_s/N_p) e^{jφ} + n_p|², n_p complex
@@ -174,6 +196,198 @@ TEST(RadarNoise, NoisyScansAreDeterministicPerStreamKey) {
   RandomStream rng(1, {7, 0, static_cast<uint64_t>(StreamPurpose::kRadarNoise)});
   AddRadarNoise(p, in_place, rng, in_place);
   EXPECT_EQ(in_place, noisy(1, 0));
+}
+
+// χ² over many cells and 4·10⁶ draws, where KS is weak: the ziggurat normal against Φ, a
+// noise-only bin of N_p = 4 (Z²/2 + Γ(3.5)) against Γ(4), and Γ(3.5) (the shape the radar
+// draws, through the same Marsaglia–Tsang code as the kernels' completions). These
+// catch an inexact wedge test of the ziggurat or an inexact band of Marsaglia–Tsang's test
+// (each touches about 0.2 % of the draws). 0.1 % level.
+TEST(RadarNoise, NormalAndGammaPassChiSquareOnManyDraws) {
+  const int n = 4000000;
+  RandomStream rng = TestStream(30);
+  std::vector<double> x(n);
+  for (double& v : x) v = ZigguratNormal(rng);
+  std::vector<double> edges;
+  for (int e = 0; e <= 80; ++e) edges.push_back(-4.0 + 0.1 * e);
+  int dof = 0;
+  const double chi2_normal = ChiSquare(
+      x, edges, [](double v) { return 0.5 * std::erfc(-v / std::sqrt(2.0)); }, dof);
+  EXPECT_EQ(dof, 81);
+  EXPECT_LT(chi2_normal, 126.1);  // 0.1 % point of χ²(81)
+  for (double& v : x) v = DrawNoisyBinJ(0.0, 1.0, 4, rng);
+  edges.clear();
+  for (int e = 0; e < 100; ++e) edges.push_back(0.15 + 0.15 * e);
+  const double chi2_gamma = ChiSquare(
+      x, edges, [](double v) { return RegularisedGammaP(4, v); }, dof);
+  EXPECT_EQ(dof, 100);
+  EXPECT_LT(chi2_gamma, 149.4);  // 0.1 % point of χ²(100)
+  // Γ(3.5) alone: P(3.5, x) = erf(√x) − e^{−x} Σ_{a = ½, 3/2, 5/2} x^a / Γ(a + 1).
+  for (double& v : x) v = GammaVariate(3.5, rng);
+  const double chi2_gamma35 = ChiSquare(
+      x, edges,
+      [](double v) {
+        double sum = 0;
+        for (double a : {0.5, 1.5, 2.5}) sum += std::exp(a * std::log(v) - std::lgamma(a + 1));
+        return std::erf(std::sqrt(v)) - std::exp(-v) * sum;
+      },
+      dof);
+  EXPECT_LT(chi2_gamma35, 149.4);
+}
+
+// ---- The block kernels of AddRadarNoise (RadarNoise::Add) ---------------------------------
+
+// Noiseless energies of every kind a scene matrix holds: zeros (37 % of paper-single's bins),
+// sidelobe traces far below σ², bins near the gate and strong echoes.
+std::vector<double> MixedMatrix(size_t n, uint64_t seed) {
+  RandomStream rng(seed, {static_cast<uint64_t>(StreamPurpose::kTest), 77});
+  std::vector<double> m(n);
+  for (double& e : m) {
+    const double r = rng.Uniform01();
+    e = r < 0.37 ? 0.0 : 1e-20 * std::exp(6.0 * rng.Normal());
+  }
+  return m;
+}
+
+// The AVX2 and the portable kernel are the same arithmetic: the same bits for the same stream,
+// for every length (partial last blocks) and in place, and the caller's stream ends in the same
+// state. (On a CPU without AVX2 only the portable kernel runs and this test is skipped.)
+TEST(RadarNoiseKernels, Avx2AndPortableAreBitIdentical) {
+  if (!NoiseKernelAvailable(NoiseKernel::kAvx2)) GTEST_SKIP() << "no AVX2 on this CPU";
+  const scene::RadarParams p;
+  const RadarNoise noise(p);
+  for (size_t n : {size_t{1}, size_t{2}, size_t{3}, size_t{4}, size_t{5}, size_t{7}, size_t{8},
+                   size_t{9}, size_t{63}, size_t{1250}, size_t{5001}}) {
+    const std::vector<double> clean = MixedMatrix(n, n);
+    std::vector<double> a(n), b(n);
+    RandomStream ra(11, {n}), rb(11, {n});
+    for (int rep = 0; rep < 20; ++rep) {
+      noise.Add(clean, ra, a, NoiseKernel::kAvx2);
+      noise.Add(clean, rb, b, NoiseKernel::kPortable);
+      ASSERT_EQ(a, b) << "n = " << n << " rep " << rep;
+    }
+    EXPECT_EQ(ra.NextU64(), rb.NextU64()) << n;
+    std::vector<double> in_place = clean;
+    RandomStream rc(12, {n}), rd(12, {n});
+    noise.Add(in_place, rc, in_place, NoiseKernel::kAvx2);
+    noise.Add(clean, rd, b, NoiseKernel::kPortable);
+    EXPECT_EQ(in_place, b) << n;
+  }
+  // kAuto is one of them.
+  const std::vector<double> clean = MixedMatrix(1250, 3);
+  std::vector<double> a(1250), b(1250);
+  RandomStream ra(13, {0}), rb(13, {0});
+  AddRadarNoise(p, clean, ra, a);
+  noise.Add(clean, rb, b, NoiseKernel::kAvx2);
+  EXPECT_EQ(a, b);
+}
+
+// Every length, every kernel: one stream key, one matrix; different keys differ; in place
+// equals out of place; the caller's stream advances.
+TEST(RadarNoiseKernels, DeterministicForEveryLength) {
+  const scene::RadarParams p;
+  const RadarNoise noise(p);
+  for (NoiseKernel kernel : {NoiseKernel::kPortable, NoiseKernel::kAuto, NoiseKernel::kScalar}) {
+    for (size_t n = 1; n <= 13; ++n) {
+      const std::vector<double> clean = MixedMatrix(n, 100 + n);
+      std::vector<double> a(n), b(n), c(n);
+      RandomStream ra(5, {n}), rb(5, {n}), rc(6, {n});
+      noise.Add(clean, ra, a, kernel);
+      noise.Add(clean, rb, b, kernel);
+      noise.Add(clean, rc, c, kernel);
+      EXPECT_EQ(a, b) << n;
+      EXPECT_NE(a, c) << n;
+      std::vector<double> in_place = clean;
+      RandomStream rd(5, {n});
+      noise.Add(in_place, rd, in_place, kernel);
+      EXPECT_EQ(in_place, a) << n;
+      EXPECT_NE(ra.NextU64(), RandomStream(5, {n}).NextU64());
+    }
+  }
+}
+
+TEST(RadarNoiseKernels, NegativeEnergiesAreRejected) {
+  const scene::RadarParams p;
+  for (NoiseKernel kernel : {NoiseKernel::kPortable, NoiseKernel::kAuto, NoiseKernel::kScalar}) {
+    std::vector<double> clean(10, 1e-20), out(10);
+    clean[7] = -1e-30;
+    RandomStream rng(1, {1});
+    EXPECT_THROW(AddRadarNoise(p, clean, rng, out, kernel), std::logic_error);
+  }
+}
+
+// The matrix draw has the exact distribution of every bin: a matrix whose bins cycle through
+// five noiseless energies (0, sidelobe, SNR 1, near the gate, strong) is drawn 4,000 times; for
+// each energy the 10⁶ values are tested against the closed-form CDF (Poisson mixture) with χ²
+// over 101 cells (the 100 between its 0.1 % and 99.9 % points equal in x) and against the
+// closed-form mean and variance, and the first 2,000–20,000 (fewer where the CDF is slow to
+// evaluate) with Kolmogorov–Smirnov. Every test is at the 0.1 % level. Fixed seed: deterministic,
+// but a sampler off by a few tenths of a percent in any part of the range fails.
+TEST(RadarNoiseKernels, MatrixDrawMatchesTheClosedFormDistribution) {
+  const scene::RadarParams p;
+  const RadarNoise noise(p);
+  const double sigma2 = noise.sigma2_j();
+  const std::vector<double> levels = {0.0, 1e-3 * sigma2, 4.0 * sigma2, 36.0 * sigma2,
+                                      1e3 * sigma2};
+  std::vector<double> clean(1250);
+  for (size_t i = 0; i < clean.size(); ++i) clean[i] = levels[i % levels.size()];
+  std::vector<std::vector<double>> sample(levels.size());
+  RandomStream rng = TestStream(20);
+  std::vector<double> out(clean.size());
+  for (int s = 0; s < 4000; ++s) {
+    noise.Add(clean, rng, out);
+    for (size_t i = 0; i < out.size(); ++i) sample[i % levels.size()].push_back(out[i]);
+  }
+  for (size_t k = 0; k < levels.size(); ++k) {
+    const double es = levels[k];
+    const double n = static_cast<double>(sample[k].size());
+    auto cdf = [&](double v) { return NoisyBinCdf(v, es, sigma2, p.pulses); };
+    const double mean = NoisyBinMeanJ(es, sigma2, p.pulses);
+    const double sd = std::sqrt(NoisyBinVarianceJ2(es, sigma2, p.pulses));
+    double lo = std::max(0.0, mean - 5 * sd), hi = mean + 6 * sd;
+    while (cdf(lo) < 0.001) lo += 0.01 * sd;
+    while (cdf(hi) > 0.999) hi -= 0.01 * sd;
+    std::vector<double> edges;
+    for (int e = 0; e <= 99; ++e) edges.push_back(lo + (hi - lo) * e / 99.0);
+    int dof = 0;
+    const double chi2 = ChiSquare(sample[k], edges, cdf, dof);
+    // 101 cells, nothing fitted: 100 degrees of freedom, whose 0.1 % point is 149.4.
+    EXPECT_EQ(dof, 100);
+    EXPECT_LT(chi2, 149.4) << "E_s = " << es;
+    const Moments m = MomentsOf(sample[k]);
+    EXPECT_NEAR(m.mean, mean, 4 * sd / std::sqrt(n)) << es;
+    EXPECT_NEAR(m.var, sd * sd, 0.02 * sd * sd) << es;
+    const size_t n_ks = std::vector<size_t>{20000, 20000, 10000, 10000, 2000}[k];
+    const std::vector<double> head(sample[k].begin(), sample[k].begin() + n_ks);
+    EXPECT_LT(KsDistance(head, cdf), 1.95 / std::sqrt(static_cast<double>(n_ks))) << es;
+  }
+}
+
+// The gate's false-alarm and detection rates of whole beams drawn by the kernel equal
+// DetectionProbability (the exact per-bin CDFs), including a beam near P_d = ½.
+TEST(RadarNoiseKernels, BeamDetectionRateMatchesDetectionProbability) {
+  const scene::RadarParams p;
+  const RadarNoise noise(p);
+  const double sigma2 = noise.sigma2_j();
+  std::vector<double> matrix(25 * 50, 0.0);
+  for (int b = 0; b < 25; ++b) matrix[static_cast<size_t>(b) * 50 + 20] = (20.0 + b) * sigma2;
+  RandomStream rng = TestStream(22);
+  std::vector<double> out(matrix.size());
+  std::vector<int> hits(25, 0);
+  const int n = 4000;
+  for (int s = 0; s < n; ++s) {
+    noise.Add(matrix, rng, out);
+    for (int b = 0; b < 25; ++b) {
+      const double* e = out.data() + static_cast<size_t>(b) * 50;
+      hits[static_cast<size_t>(b)] += *std::max_element(e, e + 50) > DetectionThresholdJ(p);
+    }
+  }
+  for (int b = 0; b < 25; ++b) {
+    const std::span<const double> beam(matrix.data() + static_cast<size_t>(b) * 50, 50);
+    const double pd = DetectionProbability(p, beam);
+    EXPECT_NEAR(hits[static_cast<size_t>(b)] / double(n), pd, 4.5 * std::sqrt(pd * (1 - pd) / n))
+        << "beam " << b;
+  }
 }
 
 TEST(RadarNoise, DetectionProbabilityMatchesMonteCarlo) {

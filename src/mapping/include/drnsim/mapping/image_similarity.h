@@ -4,8 +4,10 @@
 // the nearest class-c cell of m2; 0 if m1 has no class-c cell; if m2 has none, each such
 // distance is width + height [choice]. Lower is better; IS(m, m) = 0.
 //
-// The nearest-cell distances come from an exact L1 distance transform (two raster passes with
-// unit 4-neighbour steps, exact for the Manhattan metric), linear in the number of cells.
+// The nearest-cell distances come from exact L1 distance transforms, linear in the number of
+// cells: ManhattanDistanceTransform (two raster passes with unit 4-neighbour steps), and in
+// ImageSimilarityEvaluator separable passes over 16-bit rows (min-plus with |Δ| along columns,
+// then along rows).
 #pragma once
 
 #include <cstdint>
@@ -65,8 +67,17 @@ double MeanDistanceToClass(int width, int height, std::span<const uint8_t> m1, u
 ImageSimilarity ComputeImageSimilarity(int width, int height, std::span<const uint8_t> estimated,
                                        std::span<const uint8_t> truth);
 
-/// IS against a fixed ground truth, many times (IS vs time, spec §7): keeps the truth's
-/// distance transforms and the scratch, so Evaluate* allocate nothing.
+/// IS against a fixed ground truth, many times (IS vs time, spec §7): keeps what depends only
+/// on the truth and the scratch, so Evaluate* allocate nothing.
+///
+/// An evaluation is one pass over the estimate (classification, fused with the two
+/// estimate → truth means over the truth's distance transforms, which are computed once) and
+/// the exact L1 distance transforms of the estimate's two classes, both at once, by separable
+/// passes: along columns, a transpose, along rows, the last pass fused with the two
+/// truth → estimate sums. Every pass is elementwise over a contiguous row of 16-bit pairs
+/// (docs/mapping.md, "Image similarity"). Grids with width + height ≥ 16,000 take the
+/// two-pass raster transforms instead. The four terms equal ComputeImageSimilarity's bit for bit
+/// (tests check both against an O(N²) search).
 class ImageSimilarityEvaluator {
  public:
   /// The truth is the grid's ground truth m_j.
@@ -80,12 +91,38 @@ class ImageSimilarityEvaluator {
   ImageSimilarity EvaluateLogOdds(std::span<const double> log_odds);
 
  private:
+  /// Counts and estimate → truth cost sums of the estimate's class-0 and class-1 cells.
+  struct EstimateSums {
+    int64_t count[2] = {0, 0};
+    int64_t cost[2] = {0, 0};
+  };
+  /// Pass 1 of the separable path: classes, EstimateSums and the transforms' sources in rows_.
+  template <class IsFree, class IsOccupied>
+  EstimateSums ClassesToSources(IsFree is_free, IsOccupied is_occupied);
+  /// Pass 1 for values classified by v ≤ free_max / v > occupied_min (log-odds, probabilities),
+  /// four cells at a time.
+  EstimateSums ThresholdsToSources(const double* values, double free_max, double occupied_min);
+  /// The transforms from rows_, the truth → estimate sums and the four terms.
+  ImageSimilarity Finish(const EstimateSums& est);
+  template <class IsFree, class IsOccupied>
+  ImageSimilarity EvaluateRaster(IsFree is_free, IsOccupied is_occupied);
+
   int width_, height_;
   ImageSimilarityParams params_;
+  double free_max_log_odds_, occupied_min_log_odds_;
   std::vector<uint8_t> truth_;
-  std::vector<int32_t> truth_dt_[2];
-  std::vector<uint8_t> estimated_;
-  std::vector<int32_t> estimated_dt_;
+  int64_t truth_count_[2] = {0, 0};  ///< cells of class 0 and 1 in the truth
+  /// Per cell (row-major), the estimate → truth cost of a class-c estimate cell: the truth's
+  /// distance transform for class c, or width + height where the truth has no class c.
+  std::vector<int32_t> truth_cost_[2];
+  bool separable_ = false;           ///< the 16-bit separable transforms (width + height < 16,000)
+  size_t row_cells_ = 0;             ///< cells per padded row (width rounded up to 4)
+  size_t column_cells_ = 0;          ///< cells per padded column (height rounded up to 4)
+  std::vector<int16_t> truth_mask_;  ///< column-major pairs: −1 in slot c where the truth is c
+  std::vector<int16_t> rows_;        ///< row-major pairs (D0, D1), padded rows
+  std::vector<int16_t> columns_;     ///< column-major pairs, padded columns
+  std::vector<uint8_t> estimated_;   ///< raster path only
+  std::vector<int32_t> estimated_dt_;  ///< raster path only
 };
 
 }  // namespace drnsim::mapping

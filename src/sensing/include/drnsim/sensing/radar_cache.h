@@ -12,6 +12,7 @@
 #include "drnsim/core/random.h"
 #include "drnsim/grid/navigation_grid.h"
 #include "drnsim/sensing/radar.h"
+#include "drnsim/sensing/radar_noise.h"
 
 namespace drnsim::sensing {
 
@@ -49,14 +50,16 @@ class RadarCache {
   /// for an axis heading, else traced (RadarModel::Scan). `out` holds matrix_size() values.
   void NoiselessScan(grid::CellId c, double heading_deg, RadarScratch& scratch,
                      std::span<double> out) const;
-  /// A noisy scan (AddRadarNoise of the noiseless matrix, spec §4 eq. 29). Allocation-free
-  /// for axis headings; others trace first (allocation-free once `scratch` is sized).
+  /// A noisy scan (AddRadarNoise of the noiseless matrix, spec §4 eq. 29, with the noise
+  /// constants kept by the cache). Allocation-free for axis headings; others trace first
+  /// (allocation-free once `scratch` is sized).
   void NoisyScan(grid::CellId c, double heading_deg, RandomStream& rng, RadarScratch& scratch,
                  std::span<double> out) const;
 
  private:
   const RadarModel* model_ = nullptr;
   const grid::NavigationGrid* grid_ = nullptr;
+  RadarNoise noise_;  ///< the noise draw of model_->params()
   size_t matrix_size_ = 0;
   std::vector<int32_t> slot_;     ///< per CellId: index among free cells, or −1
   std::vector<double> energy_j_;  ///< [slot][heading][beam][bin]

@@ -37,21 +37,62 @@ inline double NoisyBinVarianceJ2(double signal_j, double sigma2_j, int pulses) {
   return pulses * sigma2_j * sigma2_j + 2.0 * signal_j * sigma2_j;
 }
 
-/// A standard normal from `rng`'s bits: the 256-layer ziggurat (Marsaglia & Tsang 2000, with
+/// A standard normal from `rng`'s bits: a 1024-layer ziggurat (Marsaglia & Tsang 2000, with
 /// Doornik's independent layer bits and Marsaglia's tail), exact up to the 53-bit uniform.
 double ZigguratNormal(RandomStream& rng);
 /// Gamma(shape, 1) for shape ≥ 1 (Marsaglia & Tsang 2000, exact rejection).
 double GammaVariate(double shape, RandomStream& rng);
 
 /// One exact draw of a noisy bin energy (J): signal_j = E_s (≥ 0, over all pulses),
-/// sigma2_j = σ² per pulse.
+/// sigma2_j = σ² per pulse. Consumes `rng` one bin at a time: the scalar reference of
+/// AddRadarNoise (same distribution, different use of the stream).
 double DrawNoisyBinJ(double signal_j, double sigma2_j, int pulses, RandomStream& rng);
 
-/// noisy_j[i] = DrawNoisyBinJ(noiseless_j[i], σ², N_p) for i = 0, 1, … in order (the spans
-/// may alias). Consumes a fixed pattern of `rng` per bin up to rejections, so one RandomStream
-/// key gives one noisy matrix. Allocation-free.
+/// Which implementation draws a matrix. kPortable and kAvx2 give bit-identical results for the
+/// same stream (a test checks it): kAvx2 is the same arithmetic, four bins per instruction, and
+/// exists only on x86-64 CPUs with AVX2 (no FMA is used, so nothing is rounded differently).
+/// kAuto takes kAvx2 when the CPU has it, else kPortable. kScalar is the reference: one bin at
+/// a time, in bin order, DrawNoisyBinJ's draw inlined (how AddRadarNoise drew before the block
+/// kernels); the same distribution, another use of the stream.
+enum class NoiseKernel { kAuto, kPortable, kAvx2, kScalar };
+/// Whether `kernel` can run on this CPU (all but kAvx2 always can).
+bool NoiseKernelAvailable(NoiseKernel kernel);
+
+/// The exact noise draw of whole matrices for one RadarParams, its constants (σ², the
+/// Marsaglia–Tsang constants of Γ(N_p − ½)) computed once. Immutable; Add is thread-safe.
+///
+/// noisy_j[i] has the distribution of DrawNoisyBinJ(noiseless_j[i], σ², N_p), independently
+/// for every i. For N_p ≥ 2 the bins are drawn four at a time from four xoshiro256++ lanes
+/// seeded from `rng` (16 numbers, each through SplitMix64); the rare draws that leave the fast
+/// path of the ziggurat or of Marsaglia–Tsang are completed afterwards, in bin order, from
+/// `rng` itself (docs/radar.md, "Noise"). For N_p = 1 (and kScalar) the bins are drawn one by
+/// one as DrawNoisyBinJ. Either way one RandomStream state gives one noisy matrix. The spans may be
+/// the same (in place) but must not otherwise overlap. Allocation-free.
+class RadarNoise {
+ public:
+  RadarNoise() = default;  ///< unusable until assigned
+  explicit RadarNoise(const scene::RadarParams& p);
+
+  void Add(std::span<const double> noiseless_j, RandomStream& rng, std::span<double> noisy_j,
+           NoiseKernel kernel = NoiseKernel::kAuto) const;
+
+  double sigma2_j() const { return sigma2_; }
+  int pulses() const { return pulses_; }
+
+ private:
+  double sigma2_ = 0.0;       ///< σ² per bin and pulse (J)
+  double half_sigma_ = 0.0;   ///< σ/√2
+  double d_ = 0.0, c_ = 0.0;  ///< Marsaglia–Tsang constants of Γ(N_p − ½)
+  double d_sigma2_ = 0.0;     ///< d σ²
+  int pulses_ = 0;
+};
+
+/// RadarNoise(p).Add(noiseless_j, rng, noisy_j): see RadarNoise (which also saves the
+/// per-call set-up, ≈ 0.1 µs, when the same parameters are used many times).
 void AddRadarNoise(const scene::RadarParams& p, std::span<const double> noiseless_j,
                    RandomStream& rng, std::span<double> noisy_j);
+void AddRadarNoise(const scene::RadarParams& p, std::span<const double> noiseless_j,
+                   RandomStream& rng, std::span<double> noisy_j, NoiseKernel kernel);
 
 /// Regularised lower incomplete gamma P(n, x) for an integer shape n ≥ 1.
 double RegularisedGammaP(int n, double x);
