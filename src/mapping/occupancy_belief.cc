@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "drnsim/core/error.h"
 
@@ -71,8 +73,8 @@ ScanUpdate OccupancyBelief::Update(const BeamFootprintCache& cache, grid::CellId
   return Update(cache.heading(heading), uav_cell, scan);
 }
 
-ScanUpdate OccupancyBelief::Update(const BeamFootprints& footprints, grid::CellId uav_cell,
-                                   const sensing::ScanVector& scan) {
+void OccupancyBelief::MarkScanCells(const BeamFootprints& footprints, grid::CellId uav_cell,
+                                    const sensing::ScanVector& scan) {
   const grid::NavigationGrid& g = *grid_;
   DRNSIM_DEMAND(g.valid(uav_cell));
   DRNSIM_DEMAND(footprints.num_beams() == num_beams_);
@@ -84,7 +86,6 @@ ScanUpdate OccupancyBelief::Update(const BeamFootprints& footprints, grid::CellI
   const Eigen::Vector2i uav = g.Coords(uav_cell);
   const int w = g.width(), h = g.height();
   num_updated_ = 0;
-  num_discovered_ = 0;
 
   // Marks per beam (spec §4); entries are sorted by range, so each beam stops early.
   for (int b = 0; b < num_beams_; ++b) {
@@ -117,14 +118,17 @@ ScanUpdate OccupancyBelief::Update(const BeamFootprints& footprints, grid::CellI
       }
     }
   }
+}
 
+template <typename CellAndMark>
+ScanUpdate OccupancyBelief::Apply(int n, CellAndMark cell_and_mark) {
   // One log-odds update per marked cell (eq. 32), then I, D, r_c (eq. 12) and r_m (eq. 13).
   const double l_free_step = l_free_ - l_prior_, l_occ_step = l_occupied_ - l_prior_;
   double entropy_sum = 0.0;
-  for (int i = 0; i < num_updated_; ++i) {
-    const size_t c = static_cast<size_t>(updated_[static_cast<size_t>(i)]);
-    const double step = mark_[c] == kOccupied ? l_occ_step : l_free_step;
-    mark_[c] = kNone;
+  num_discovered_ = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto [c, occupied] = cell_and_mark(i);
+    const double step = occupied ? l_occ_step : l_free_step;
     const double l = std::clamp(log_odds_[c] + step, l_min_, l_max_);
     log_odds_[c] = l;
     if (!ever_updated_[c]) {
@@ -135,14 +139,50 @@ ScanUpdate OccupancyBelief::Update(const BeamFootprints& footprints, grid::CellI
     entropy_sum += Entropy(l);
   }
 
-  const double n_cell = static_cast<double>(g.num_cells());
+  const double n_cell = static_cast<double>(grid_->num_cells());
   ScanUpdate u;
-  u.num_updated = num_updated_;
+  u.num_updated = n;
   u.num_discovered = num_discovered_;
   u.coverage_reward = num_discovered_ / n_cell;
   u.mapping_reward =
       params_.mapping_reward == MappingRewardNorm::kPerCell ? entropy_sum / n_cell : entropy_sum;
   return u;
+}
+
+ScanUpdate OccupancyBelief::Update(const BeamFootprints& footprints, grid::CellId uav_cell,
+                                   const sensing::ScanVector& scan) {
+  MarkScanCells(footprints, uav_cell, scan);
+  return Apply(num_updated_, [this](int i) {
+    const size_t c = static_cast<size_t>(updated_[static_cast<size_t>(i)]);
+    const bool occupied = mark_[c] == kOccupied;
+    mark_[c] = kNone;
+    return std::pair<size_t, bool>(c, occupied);
+  });
+}
+
+void OccupancyBelief::MarkScan(const BeamFootprints& footprints, grid::CellId uav_cell,
+                               const sensing::ScanVector& scan, std::vector<int32_t>& marks) {
+  MarkScanCells(footprints, uav_cell, scan);
+  marks.clear();
+  for (int i = 0; i < num_updated_; ++i) {
+    const grid::CellId c = updated_[static_cast<size_t>(i)];
+    uint8_t& m = mark_[static_cast<size_t>(c)];
+    marks.push_back(2 * c + (m == kOccupied ? 1 : 0));
+    m = kNone;
+  }
+  num_updated_ = 0;
+}
+
+ScanUpdate OccupancyBelief::ApplyMarks(std::span<const int32_t> marks) {
+  DRNSIM_DEMAND(marks.size() <= updated_.size());
+  // I of this scan, for last_updated().
+  const int n = static_cast<int>(marks.size());
+  for (int i = 0; i < n; ++i) updated_[static_cast<size_t>(i)] = marks[static_cast<size_t>(i)] >> 1;
+  num_updated_ = n;
+  return Apply(n, [marks](int i) {
+    const int32_t m = marks[static_cast<size_t>(i)];
+    return std::pair<size_t, bool>(static_cast<size_t>(m >> 1), (m & 1) != 0);
+  });
 }
 
 void OccupancyBelief::Probabilities(std::span<double> out, bool never_updated_as_nan) const {

@@ -517,10 +517,11 @@ struct MissionRun::Impl {
       world.radar_cache->NoisyScan(u.cell, sensing::AxisHeadingDeg(heading_index), u.radar_noise,
                                    u.scratch, u.energy_j);
       sensing::ComputeScanVector(world.radar, u.energy_j, u.scan);
-    } else {
-      u.scan.range_m = world.NoiselessScan(u.cell, heading_index).range_m;
+      return u.belief.Update(*world.footprints, u.cell, u.heading, u.scan);
     }
-    return u.belief.Update(*world.footprints, u.cell, u.heading, u.scan);
+    // Noiseless: the scan and its map update are fixed per (cell, heading), both cached.
+    u.scan.range_m = world.NoiselessScan(u.cell, heading_index).range_m;
+    return u.belief.ApplyMarks(world.NoiselessMarks(u.cell, heading_index));
   }
 
   // 3–6. Sensing, rewards (eqs. 9–13), Q updates in UAV index order (eq. 8; eq. 14 for CC's

@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <chrono>
 
 #include "drnsim/core/error.h"
+#include "drnsim/mapping/occupancy_belief.h"
 #include "drnsim/sensing/radar_wall.h"
 
 namespace drnsim::mission {
@@ -63,6 +65,22 @@ std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid
       for (int h = 0; h < 4; ++h)
         sensing::ComputeScanVector(w->radar, w->radar_cache->Noiseless(g.free_cells()[i], h),
                                    w->noiseless_scans[i * 4 + static_cast<size_t>(h)]);
+    // Their belief marks: the map update of grid mode's noiseless step, cached.
+    mapping::OccupancyBelief scratch(g, w->radar, w->mapping);
+    std::array<grid::Action, 4> action_of_heading{};
+    for (int a = 0; a < grid::kNumActions; ++a)
+      action_of_heading[static_cast<size_t>(sensing::AxisHeadingOfAction(
+          static_cast<grid::Action>(a)))] = static_cast<grid::Action>(a);
+    std::vector<int32_t> marks;
+    w->mark_offsets.assign(1, 0);
+    for (size_t i = 0; i < g.free_cells().size(); ++i)
+      for (int h = 0; h < 4; ++h) {
+        scratch.MarkScan(w->footprints->heading(action_of_heading[static_cast<size_t>(h)]),
+                         g.free_cells()[i], w->noiseless_scans[i * 4 + static_cast<size_t>(h)],
+                         marks);
+        w->noiseless_marks.insert(w->noiseless_marks.end(), marks.begin(), marks.end());
+        w->mark_offsets.push_back(static_cast<uint32_t>(w->noiseless_marks.size()));
+      }
   }
   w->build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return w;

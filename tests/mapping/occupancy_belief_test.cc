@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -396,6 +397,45 @@ TEST(OccupancyBelief, CachedUpdateEqualsUncachedOnPaperSingle) {
 
 TEST(OccupancyBelief, CachedUpdateEqualsUncachedWithAnInexactCellSize) {
   ExpectCachedEqualsUncached(RoomGrid(13, 9, 0.3, {{4, 4}, {5, 4}, {9, 2}}), 11);
+}
+
+// MarkScan + ApplyMarks (the noiseless radar's cached map update) equals Update bit for bit:
+// log-odds, I, D, r_c and r_m, over a sequence of random scans that revisit cells, so that
+// first-time sets, clamping and occupied-wins-over-free all occur.
+TEST(OccupancyBelief, AppliedMarksEqualTheUpdateTheyStandFor) {
+  const grid::NavigationGrid g = RoomGrid(20, 20, 0.5, test::PaperSingleWalls());
+  const scene::RadarParams radar = Radar(25);
+  const MappingParams params;
+  const BeamFootprintCache cache(g, radar, params);
+  OccupancyBelief direct(g, radar, params), marked(g, radar, params), scratch(g, radar, params);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> range(0.0, 7.6);
+  std::bernoulli_distribution none(0.3);
+  std::uniform_int_distribution<size_t> pick(0, g.free_cells().size() - 1);
+  std::vector<int32_t> marks;
+  int occupied_marks = 0;
+  for (int k = 0; k < 400; ++k) {
+    const CellId cell = g.free_cells()[pick(rng)];
+    const auto a = static_cast<Action>(k % grid::kNumActions);
+    ScanVector scan = Scan(25, 0.0);
+    for (double& r : scan.range_m) r = none(rng) ? kNoReturn : range(rng);
+    scratch.MarkScan(cache.heading(a), cell, scan, marks);
+    for (int32_t m : marks) occupied_marks += m & 1;
+    const ScanUpdate u1 = direct.Update(cache, cell, a, scan);
+    const ScanUpdate u2 = marked.ApplyMarks(marks);
+    ASSERT_EQ(u1.num_updated, u2.num_updated) << "scan " << k;
+    ASSERT_EQ(u1.num_discovered, u2.num_discovered) << "scan " << k;
+    ASSERT_EQ(u1.coverage_reward, u2.coverage_reward) << "scan " << k;
+    ASSERT_EQ(u1.mapping_reward, u2.mapping_reward) << "scan " << k;
+    ASSERT_TRUE(std::equal(direct.last_updated().begin(), direct.last_updated().end(),
+                           marked.last_updated().begin(), marked.last_updated().end()));
+  }
+  for (CellId c = 0; c < g.num_cells(); ++c) ASSERT_EQ(direct.log_odds(c), marked.log_odds(c));
+  // MarkScan changed nothing in the belief it ran on.
+  EXPECT_EQ(scratch.num_ever_updated(), 0);
+  for (CellId c = 0; c < g.num_cells(); ++c)
+    ASSERT_EQ(scratch.log_odds(c), scratch.prior_log_odds());
+  EXPECT_GT(occupied_marks, 100);
 }
 
 }  // namespace

@@ -65,6 +65,16 @@ class OccupancyBelief {
   ScanUpdate Update(const BeamFootprints& footprints, grid::CellId uav_cell,
                     const sensing::ScanVector& scan);
 
+  /// The cells a scan would update and how, without updating anything: `marks` receives one
+  /// entry per cell of I in the order Update applies them, 2·c + 1 for occupied and 2·c for
+  /// free. For a deterministic scan (the noiseless radar) the marks of a (cell, heading) never
+  /// change, so grid mode caches them (mission_world.h).
+  void MarkScan(const BeamFootprints& footprints, grid::CellId uav_cell,
+                const sensing::ScanVector& scan, std::vector<int32_t>& marks);
+  /// Applies marks from MarkScan: the same log-odds, I, D, r_c and r_m, bit for bit, as the
+  /// Update that MarkScan stood for. Allocation-free.
+  ScanUpdate ApplyMarks(std::span<const int32_t> marks);
+
   const grid::NavigationGrid& grid() const { return *grid_; }
   const MappingParams& params() const { return params_; }
   int num_cells() const { return static_cast<int>(log_odds_.size()); }
@@ -110,6 +120,12 @@ class OccupancyBelief {
   }();
   std::array<double, size_t{1} << kEntropyMemoBits> entropy_value_{};
   void MarkCell(grid::CellId c, Mark m);
+  /// The marking half of Update: fills updated_ / mark_ (num_updated_ entries).
+  void MarkScanCells(const BeamFootprints& footprints, grid::CellId uav_cell,
+                     const sensing::ScanVector& scan);
+  /// The log-odds half: one update per cell (occupied or free), then I, D, r_c, r_m.
+  template <typename CellAndMark>
+  ScanUpdate Apply(int n, CellAndMark cell_and_mark);
 
   const grid::NavigationGrid* grid_;
   MappingParams params_;

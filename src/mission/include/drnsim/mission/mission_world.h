@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "drnsim/grid/grid_model.h"
@@ -36,10 +37,20 @@ struct MissionWorld {
   std::unique_ptr<mapping::BeamFootprintCache> footprints;
   /// Noiseless radar only: the scan vector per (free cell slot, axis heading).
   std::vector<sensing::ScanVector> noiseless_scans;
+  /// Noiseless radar only: the belief marks of that scan (OccupancyBelief::MarkScan) per (free
+  /// cell slot, axis heading), flat, entry i in noiseless_marks[mark_offsets[i] ..
+  /// mark_offsets[i + 1]): a deterministic scan always updates the same cells the same way.
+  std::vector<int32_t> noiseless_marks;
+  std::vector<uint32_t> mark_offsets;
   std::vector<int32_t> cell_slot;  ///< CellId → index among free cells, or −1
   double build_s = 0;              ///< wall time to build the world
 
   const grid::NavigationGrid& grid() const { return model->grid(); }
+  std::span<const int32_t> NoiselessMarks(grid::CellId c, int heading) const {
+    const size_t i =
+        static_cast<size_t>(cell_slot[static_cast<size_t>(c)]) * 4 + static_cast<size_t>(heading);
+    return {noiseless_marks.data() + mark_offsets[i], noiseless_marks.data() + mark_offsets[i + 1]};
+  }
   const sensing::ScanVector& NoiselessScan(grid::CellId c, int heading) const {
     return noiseless_scans[static_cast<size_t>(cell_slot[static_cast<size_t>(c)]) * 4 +
                            static_cast<size_t>(heading)];
