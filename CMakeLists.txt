@@ -19,6 +19,7 @@ option(DRNSIM_WERROR "Treat warnings in project code as errors" ON)
 option(DRNSIM_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(DRNSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DRNSIM_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(DRNSIM_BUILD_PYTHON "Build the Python module drnsim (pybind11 + NumPy, docs/python.md)" ON)
 
 # ---- third-party (Debian 12 packages; see docs/dependencies.md) --------------------------
 find_package(Eigen3 3.4 CONFIG REQUIRED)
@@ -33,6 +34,8 @@ find_package(assimp 5.2 CONFIG REQUIRED)
 find_package(octomap CONFIG REQUIRED)
 find_package(Bullet MODULE REQUIRED)
 find_package(PNG 1.6 REQUIRED)
+# Parameter sweeps across processes and nodes (drnsim sweep, docs/scale-out.md): Debian's OpenMPI.
+find_package(MPI REQUIRED COMPONENTS CXX)
 
 # Bullet's Debian config is broken; wrap the module's variables in a target.
 add_library(drnsim_bullet INTERFACE)
@@ -81,6 +84,11 @@ add_subdirectory(src/mapping)
 add_subdirectory(src/learning)
 add_subdirectory(src/mission)
 add_subdirectory(src/experiment)
+if(DRNSIM_BUILD_PYTHON)
+  add_subdirectory(src/python)  # finds Python3 (/usr/bin/python3) and pybind11 itself
+endif()
+add_subdirectory(src/viewer)
+add_subdirectory(src/sweep)
 add_subdirectory(src/cli)
 
 if(DRNSIM_BUILD_TESTS)

@@ -35,3 +35,9 @@ target_compile_definitions(drnsim_bench_physics PRIVATE DRNSIM_SOURCE_DIR="${PRO
 add_executable(drnsim_bench_mission bench_mission.cc)
 target_link_libraries(drnsim_bench_mission PRIVATE drnsim::mission drnsim::physics drnsim::grid
                       benchmark::benchmark drnsim_warnings)
+
+# The Python binding's C++ reference: MissionRun::Step(actions) rate (bench/bench_python.py is
+# the Python side; docs/performance.md, "Python binding").
+add_executable(drnsim_bench_python_ref bench_python_ref.cc)
+target_link_libraries(drnsim_bench_python_ref PRIVATE drnsim::mission benchmark::benchmark
+                      drnsim_warnings)

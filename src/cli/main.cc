@@ -11,6 +11,8 @@
 #include "radar_commands.h"
 #include "run_command.h"
 #include "scene_commands.h"
+#include "sweep_command.h"
+#include "view_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -23,6 +25,8 @@ int main(int argc, char** argv) {
   drnsim::cli::AddRadarCommands(app);
   drnsim::cli::AddBenchCommand(app);
   drnsim::cli::AddExperimentCommand(app);
+  drnsim::cli::AddSweepCommand(app);
+  drnsim::cli::AddViewCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -30,6 +30,8 @@ const char* ToString(PlotKind k) {
       return "is";
     case PlotKind::kSrBars:
       return "sr_bars";
+    case PlotKind::kOffice:
+      return "office";
     default:
       return "sr";
   }
@@ -107,20 +109,34 @@ ExperimentSpec QRight(const std::string& name, int fig, double xi) {
 std::string Rr(double rr) { return fmt::format("radar.range_m={}", Num(rr)); }
 const char* RrStyle(double rr) { return rr < 7.5 ? "dashed" : "solid"; }  // Fig. 10 caption
 
+// Fig. 10 plots the IS of episodes 1 and 2 only, and nothing in those episodes depends on
+// later ones except ε: Table II (spec §5) gives episode e the `early` column when 2e < N_ep,
+// `late` up to N_ep − 1 and greedy at N_ep. N_ep = 5 is the smallest that keeps episodes 1 and
+// 2 in `early`, as with the paper's N_ep = 100, so their IS is bit-identical (tested) at 1/20
+// of the cost. N_ep = 2 would not do: episode 1 would explore with `late` and episode 2 be
+// greedy. first_two_and_last records episodes 1, 2 (and 5).
+constexpr int kFig10Episodes = 5;
+
 ExperimentSpec Fig10() {
   ExperimentSpec e{"fig10",
                    "Fig. 10",
                    "IS (eq. 28, mean over UAVs) vs time over the first two episodes, M = 2, "
                    "eta = 1; left: CC with xi in {0, 0.3, 1}; right: xi = 0.3 with IL / CC / "
-                   "DC BestAbs-Q; solid RR = 7.5 m, dashed RR = 3.75 m",
+                   "DC BestAbs-Q; solid RR = 7.5 m, dashed RR = 3.75 m; N_ep = 5 (episodes 1-2 "
+                   "as with N_ep = 100)",
                    PlotKind::kIs,
                    {}};
   const std::string left = "CC, different xi", right = "xi = 0.3, different cooperation";
   for (double rr : {7.5, 3.75}) {
     const std::string rr_text = fmt::format("RR {} m", Num(rr));
-    for (double xi : {0.0, 0.3, 1.0}) {
-      auto o = Mission(kCc, xi);
+    auto is_only = [&](std::vector<std::string> o) {
       o.push_back(Rr(rr));
+      o.push_back(fmt::format("episodes={}", kFig10Episodes));
+      o.push_back("is_episodes=first_two_and_last");
+      return o;
+    };
+    for (double xi : {0.0, 0.3, 1.0}) {
+      auto o = is_only(Mission(kCc, xi));
       CurveSpec c{fmt::format("cc_xi{}_rr{}", Num(xi), Num(rr)),
                   kSingle,
                   o,
@@ -132,8 +148,7 @@ ExperimentSpec Fig10() {
       e.curves.push_back(c);
     }
     for (const Scheme& s : {kIl, kDc}) {
-      auto o = Mission(s, 0.3);
-      o.push_back(Rr(rr));
+      auto o = is_only(Mission(s, 0.3));
       e.curves.push_back({fmt::format("{}_xi0.3_rr{}", s.key, Num(rr)),
                           kSingle,
                           o,
@@ -230,6 +245,62 @@ ExperimentSpec Fig14() {
   return e;
 }
 
+// Beyond the paper: the Fig. 11 and Fig. 14 settings on the real cpr_office building
+// (docs/experiments.md). K follows paper-single's ratio: K = 150 for its longest start-target
+// path, 25 grid cells (A to S; paper-multi's are 25 and 30), so K = 6 L_max rounded up to a
+// multiple of 10, with L_max the longest shortest grid path from any of the scene's eight
+// starts (so M = 4 and M = 8 share K) to any of its targets (tested): 45 cells to central_room
+// gives K = 270, 66 to east_wing K = 400. N_ep stays the paper's 100 (not scaled: the cost).
+// IS is not recorded (it costs a distance transform per UAV and step on the 89 x 51 grid).
+constexpr const char* kOfficeOne = "cpr_office-1target";  // central_room only
+constexpr const char* kOfficeThree = "cpr_office";        // east_wing, north_room, central_room
+constexpr int kOfficeStepsOne = 270;
+constexpr int kOfficeStepsThree = 400;
+constexpr int kOfficeEpisodes = 100;
+
+std::vector<std::string> OfficeRun(std::vector<std::string> o, int steps) {
+  o.push_back(fmt::format("steps={}", steps));
+  o.push_back(fmt::format("episodes={}", kOfficeEpisodes));
+  o.push_back("is_episodes=none");
+  return o;
+}
+
+ExperimentSpec Office() {
+  ExperimentSpec e{"office",
+                   "beyond the paper",
+                   fmt::format("The Fig. 11 and Fig. 14 settings on the real cpr_office building, "
+                               "M = 4 and 8, eta = 1, xi = 0.3, N_ep = {}: one target "
+                               "(central_room, K = {}) with IL / CC / DC BestAbs-Q; three targets "
+                               "(K = {}) with MAB / max-RSSI / random assignment, DC BestAbs-Q",
+                               kOfficeEpisodes, kOfficeStepsOne, kOfficeStepsThree),
+                   PlotKind::kOffice,
+                   {}};
+  for (int m : {4, 8})
+    for (const Scheme& s : kSchemes)
+      e.curves.push_back({fmt::format("single_m{}_{}", m, s.key),
+                          kOfficeOne,
+                          OfficeRun(Mission(s, 0.3, m), kOfficeStepsOne),
+                          {fmt::format("One target (central_room), M = {}", m)},
+                          s.name,
+                          fmt::format("{}, M = {}", s.name, m),
+                          s.style});
+  const std::pair<const char*, const char*> strategies[] = {
+      {"mab", "MAB"}, {"max_rssi", "max-RSSI"}, {"random", "Random"}};
+  for (int m : {4, 8})
+    for (const auto& [key, label] : strategies) {
+      auto o = Mission(kDc, 0.3, m);
+      o.push_back(Rr(7.5));
+      o.push_back(fmt::format("assignment={}", key));
+      e.curves.push_back({fmt::format("multi_m{}_{}", m, key),
+                          kOfficeThree,
+                          OfficeRun(o, kOfficeStepsThree),
+                          {fmt::format("Three targets, M = {}", m)},
+                          label,
+                          fmt::format("{}, M = {}", label, m)});
+    }
+  return e;
+}
+
 std::vector<ExperimentSpec> AllExperiments() {
   return {Trajectories("fig4", 4, 0.0),
           Trajectories("fig5", 5, 0.3),
@@ -243,6 +314,9 @@ std::vector<ExperimentSpec> AllExperiments() {
           Fig13(),
           Fig14()};
 }
+
+// Not part of `all` (its cost: docs/experiments.md).
+std::vector<ExperimentSpec> ExtraExperiments() { return {Office()}; }
 
 }  // namespace
 
@@ -408,11 +482,20 @@ std::vector<std::string> ExperimentNames() {
   return names;
 }
 
+std::vector<std::string> ExtraExperimentNames() {
+  std::vector<std::string> names;
+  for (const auto& e : ExtraExperiments()) names.push_back(e.name);
+  return names;
+}
+
 ExperimentSpec GetExperiment(const std::string& name) {
   for (auto& e : AllExperiments())
     if (e.name == name) return e;
+  for (auto& e : ExtraExperiments())
+    if (e.name == name) return e;
   ThrowInputError("experiment", 0, "NAME", fmt::format("'{}'", name),
-                  fmt::format("one of: {}, all", fmt::join(ExperimentNames(), ", ")));
+                  fmt::format("one of: {}, {}, all", fmt::join(ExperimentNames(), ", "),
+                              fmt::join(ExtraExperimentNames(), ", ")));
 }
 
 std::vector<std::string> CurveOverrides(const CurveSpec& curve, const ExperimentOptions& options) {

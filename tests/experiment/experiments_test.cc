@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,8 @@
 #include "drnsim/core/error.h"
 #include "drnsim/core/io.h"
 #include "drnsim/experiment/experiments.h"
+#include "drnsim/grid/grid_model.h"
+#include "drnsim/learning/epsilon.h"
 #include "test_support.h"
 
 namespace drnsim::experiment {
@@ -63,18 +66,28 @@ std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
 
 nlohmann::json ReadJson(const std::string& path) { return nlohmann::json::parse(ReadFile(path)); }
 
+// Every experiment, the paper's and the extra ones.
+std::vector<std::string> EveryName() {
+  auto names = ExperimentNames();
+  for (const auto& n : ExtraExperimentNames()) names.push_back(n);
+  return names;
+}
+
 TEST(Experiments, NamesAreThoseOfTheSpec) {
   EXPECT_EQ(ExperimentNames(),
             (std::vector<std::string>{"fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10",
                                       "fig11", "fig12", "fig13", "fig14"}));
-  EXPECT_THAT(InputErrorOf([] { GetExperiment("fig99"); }), HasSubstr("fig14, all"));
+  // Beyond the paper, and not part of `all`.
+  EXPECT_EQ(ExtraExperimentNames(), (std::vector<std::string>{"office"}));
+  EXPECT_EQ(GetExperiment("office").name, "office");
+  EXPECT_THAT(InputErrorOf([] { GetExperiment("fig99"); }), HasSubstr("fig14, office, all"));
 }
 
 TEST(Experiments, EveryCurveResolvesToAConfigTheMissionAccepts) {
   const bool assignment = MissionKnowsAssignment();
   ExperimentOptions opt;
   opt.mc_runs = 7;
-  for (const auto& name : ExperimentNames()) {
+  for (const auto& name : EveryName()) {
     SCOPED_TRACE(name);
     ExperimentSpec e = GetExperiment(name);
     EXPECT_EQ(e.name, name);
@@ -88,7 +101,7 @@ TEST(Experiments, EveryCurveResolvesToAConfigTheMissionAccepts) {
       EXPECT_FALSE(c.series.empty());
       EXPECT_THAT((std::vector<std::string>{"solid", "dashed", "dashdot", "dotted"}),
                   ::testing::Contains(c.style));
-      if (name == "fig14" && !assignment) continue;  // checked below
+      if ((name == "fig14" || name == "office") && !assignment) continue;  // checked below
       mission::MissionConfig cfg = CurveConfig(e, c, opt);
       EXPECT_DOUBLE_EQ(cfg.reward.eta, 1.0);
       EXPECT_EQ(cfg.reward.xi1, cfg.reward.xi2);
@@ -141,6 +154,147 @@ TEST(Experiments, TheSettingsOfSection8) {
   EXPECT_EQ(f14.curves.size(), 9u);
   EXPECT_EQ(f14.curves.front().scene, "paper-multi-1");
   EXPECT_EQ(f14.curves.back().scene, "paper-multi-3");
+}
+
+// Fig. 10 plots episodes 1 and 2 only: its curves run N_ep = 5, the smallest N_ep whose
+// Table II schedule gives those episodes the same ε as the paper's N_ep = 100 (N_ep = 2 would
+// not: episode 1 `late`, episode 2 greedy). The end-to-end test checks the IS is identical.
+TEST(Experiments, Fig10RunsTheFirstEpisodesOnly) {
+  ExperimentSpec e = GetExperiment("fig10");
+  ExperimentOptions opt;
+  for (const auto& c : e.curves) {
+    SCOPED_TRACE(c.label);
+    EXPECT_THAT(c.overrides, ::testing::Contains("episodes=5"));
+    mission::MissionConfig cfg = CurveConfig(e, c, opt);
+    EXPECT_EQ(cfg.episodes, 5);
+    EXPECT_EQ(cfg.steps, 150);
+    EXPECT_EQ(cfg.is_episodes, mission::IsEpisodes::kFirstTwoAndLast);
+    EXPECT_EQ(cfg.mc_runs, 50);
+  }
+  auto schedule = [](int episodes) {
+    learning::EpsilonSchedule s;
+    s.num_episodes = episodes;
+    return s;
+  };
+  for (int ep = 1; ep <= 2; ++ep)
+    for (int k = 1; k <= 150; ++k) {
+      EXPECT_EQ(learning::Epsilon(schedule(5), ep, k), learning::Epsilon(schedule(100), ep, k));
+      EXPECT_EQ(learning::Epsilon(schedule(5), ep, k),
+                schedule(100).early[static_cast<size_t>(learning::EpsilonQuarter(150, k))]);
+    }
+  // N_ep = 4 already differs in episode 2, N_ep = 2 in both.
+  EXPECT_NE(learning::Epsilon(schedule(4), 2, 1), learning::Epsilon(schedule(100), 2, 1));
+  EXPECT_NE(learning::Epsilon(schedule(2), 1, 1), learning::Epsilon(schedule(100), 1, 1));
+  EXPECT_EQ(learning::Epsilon(schedule(2), 2, 1), 0.0);
+}
+
+// The longest shortest grid path (4-neighbour moves between free cells) from any UAV start of
+// the scene to any of its targets.
+int LongestStartTargetPath(const grid::GridModel& model) {
+  const grid::NavigationGrid& g = model.grid();
+  int longest = 0;
+  for (const auto& t : model.targets()) {
+    std::vector<int> dist(static_cast<size_t>(g.num_cells()), -1);
+    std::vector<grid::CellId> queue{t.cell};
+    dist[static_cast<size_t>(t.cell)] = 0;
+    for (size_t i = 0; i < queue.size(); ++i)
+      for (int a = 0; a < grid::kNumActions; ++a) {
+        const grid::CellId n = g.Neighbour(queue[i], static_cast<grid::Action>(a));
+        if (n == grid::kNoCell || g.occupied(n) || dist[static_cast<size_t>(n)] >= 0) continue;
+        dist[static_cast<size_t>(n)] = dist[static_cast<size_t>(queue[i])] + 1;
+        queue.push_back(n);
+      }
+    for (const auto& s : model.uav_starts()) {
+      EXPECT_GE(dist[static_cast<size_t>(s.cell)], 0) << "a start that cannot reach " << t.name;
+      longest = std::max(longest, dist[static_cast<size_t>(s.cell)]);
+    }
+  }
+  return longest;
+}
+
+// office (docs/experiments.md): the Fig. 11 setting (one target, IL / CC / DC) and the Fig. 14
+// setting (three targets, MAB / max-RSSI / random) on cpr_office for M = 4 and 8, K scaled by
+// the rule K = 6 L_max rounded up to 10 (paper-single: K = 150 for L_max = 25).
+TEST(Experiments, OfficeIsTheFig11AndFig14SettingsOnCprOffice) {
+  ExperimentSpec e = GetExperiment("office");
+  EXPECT_EQ(e.plot, PlotKind::kOffice);
+  EXPECT_STREQ(ToString(e.plot), "office");
+  std::vector<std::string> labels;
+  for (const auto& c : e.curves) labels.push_back(c.label);
+  EXPECT_EQ(labels,
+            (std::vector<std::string>{"single_m4_il", "single_m4_cc", "single_m4_dc_bestabs",
+                                      "single_m8_il", "single_m8_cc", "single_m8_dc_bestabs",
+                                      "multi_m4_mab", "multi_m4_max_rssi", "multi_m4_random",
+                                      "multi_m8_mab", "multi_m8_max_rssi", "multi_m8_random"}));
+  using learning::CooperationScheme;
+  const std::map<std::string, CooperationScheme> schemes{
+      {"il", CooperationScheme::kIndependent},
+      {"cc", CooperationScheme::kCentralized},
+      {"dc_bestabs", CooperationScheme::kBestAbs}};
+  const std::map<std::string, mission::Assignment> strategies{
+      {"mab", mission::Assignment::kMab},
+      {"max_rssi", mission::Assignment::kMaxRssi},
+      {"random", mission::Assignment::kRandom}};
+  const bool assignment = MissionKnowsAssignment();
+  ExperimentOptions opt;
+  opt.mc_runs = 10;
+  std::map<std::string, int> steps_of_scene;
+  for (const auto& c : e.curves) {
+    SCOPED_TRACE(c.label);
+    const bool single = c.label.rfind("single_", 0) == 0;
+    EXPECT_EQ(c.scene, single ? "cpr_office-1target" : "cpr_office");
+    const int m = c.label[single ? 8 : 7] - '0';
+    EXPECT_TRUE(m == 4 || m == 8);
+    const std::string rest = c.label.substr(single ? 10 : 9);
+    if (!single && !assignment) continue;
+    mission::MissionConfig cfg = CurveConfig(e, c, opt);
+    EXPECT_EQ(cfg.uavs, m);
+    EXPECT_EQ(cfg.mc_runs, 10);
+    EXPECT_EQ(cfg.episodes, 100);
+    EXPECT_EQ(cfg.steps, single ? 270 : 400);
+    EXPECT_EQ(cfg.is_episodes, mission::IsEpisodes::kNone);
+    EXPECT_DOUBLE_EQ(cfg.reward.eta, 1.0);
+    EXPECT_DOUBLE_EQ(cfg.reward.xi1, 0.3);
+    EXPECT_DOUBLE_EQ(cfg.radar_range_m, 7.5);
+    EXPECT_EQ(cfg.arrival, mission::Arrival::kContinue);
+    if (single) {
+      EXPECT_EQ(cfg.cooperation.scheme, schemes.at(rest));
+    } else {
+      EXPECT_EQ(cfg.cooperation.scheme, CooperationScheme::kBestAbs);
+      EXPECT_EQ(cfg.assignment, strategies.at(rest));
+    }
+    steps_of_scene[c.scene] = cfg.steps;
+  }
+
+  // The scenes: the same building, grid and starts; one target (central_room) or three.
+  auto one = grid::GridModel::Load("cpr_office-1target");
+  auto three = grid::GridModel::Load("cpr_office");
+  EXPECT_EQ(one->grid().width(), 89);
+  EXPECT_EQ(one->grid().height(), 51);
+  EXPECT_EQ(one->grid().occupancy(), three->grid().occupancy());
+  ASSERT_EQ(one->uav_starts().size(), 8u);
+  ASSERT_EQ(three->uav_starts().size(), 8u);
+  for (size_t i = 0; i < 8; ++i) EXPECT_EQ(one->uav_starts()[i].cell, three->uav_starts()[i].cell);
+  ASSERT_EQ(one->targets().size(), 1u);
+  ASSERT_EQ(three->targets().size(), 3u);
+  EXPECT_EQ(one->targets()[0].name, "central_room");
+  EXPECT_EQ(one->targets()[0].cell, three->targets()[2].cell);
+
+  // The K rule: paper-single's ratio, 150 steps for its longest path (A to S, 25 cells).
+  auto single = grid::GridModel::Load("paper-single");
+  ASSERT_EQ(LongestStartTargetPath(*single), 25);
+  auto rule = [](int longest) { return (6 * longest + 9) / 10 * 10; };
+  EXPECT_EQ(rule(25), 150);
+  EXPECT_EQ(LongestStartTargetPath(*one), 45);
+  EXPECT_EQ(LongestStartTargetPath(*three), 66);
+  EXPECT_EQ(rule(45), 270);
+  EXPECT_EQ(rule(66), 400);
+  if (steps_of_scene.count("cpr_office-1target")) {
+    EXPECT_EQ(steps_of_scene.at("cpr_office-1target"), rule(45));
+  }
+  if (steps_of_scene.count("cpr_office")) {
+    EXPECT_EQ(steps_of_scene.at("cpr_office"), rule(66));
+  }
 }
 
 TEST(Experiments, Fig14NeedsTheAssignmentKey) {
@@ -360,6 +514,35 @@ TEST(Experiments, EndToEndTinyRunResumeAndPlot) {
   EXPECT_EQ(ReadFile((f11 / "cc" / "config.yaml").string()), cc_config);  // untouched
   EXPECT_EQ(ReadJson((f11 / "experiment.json").string())["status"], "finished");
 
+  // Fig. 10's N_ep = 5 gives the IS of episodes 1 and 2 that N_ep = 100 gives, bit for bit
+  // (its RR 7.5 m curves share the world of the runs above).
+  ExperimentSpec f10 = GetExperiment("fig10");
+  f10.curves.erase(std::remove_if(f10.curves.begin(), f10.curves.end(),
+                                  [](const CurveSpec& c) { return c.label != "cc_xi0.3_rr7.5"; }),
+                   f10.curves.end());
+  ASSERT_EQ(f10.curves.size(), 1u);
+  auto first_two = [](const fs::path& d) {
+    std::string out;
+    for (const auto& row : ReadCsv((d / "is.csv").string()))
+      if (row[0] == "episode" || std::stoi(row[0]) <= 2)
+        for (const auto& cell : row) out += cell + ",";
+    return out;
+  };
+  ExperimentOptions is_opt = Tiny(dir + "/fig10");
+  is_opt.sets = {"steps=20"};
+  RunExperiment(f10, is_opt, &cache);
+  const fs::path is5 = fs::path(dir) / "fig10" / "cc_xi0.3_rr7.5";
+  EXPECT_EQ(ReadJson((is5 / "summary.json").string())["episodes"], 5);
+  is_opt.out_dir = dir + "/fig10-100";
+  is_opt.sets.push_back("episodes=100");
+  RunExperiment(f10, is_opt, &cache);
+  const fs::path is100 = fs::path(dir) / "fig10-100" / "cc_xi0.3_rr7.5";
+  EXPECT_EQ(ReadJson((is100 / "summary.json").string())["episodes"], 100);
+  // Episodes 1, 2 and the last are recorded, K rows each.
+  EXPECT_EQ(ReadCsv((is5 / "is.csv").string()).size(), 1u + 3u * 20u);
+  EXPECT_EQ(first_two(is5), first_two(is100));
+  EXPECT_EQ(cache.num_worlds(), 1u);
+
   // tools/plot draws every figure of the directory, PNG and PDF.
   if (!HaveMatplotlib()) GTEST_SKIP() << "no /usr/bin/python3 with matplotlib and numpy";
   const std::string out = dir + "/plots";
@@ -371,6 +554,40 @@ TEST(Experiments, EndToEndTinyRunResumeAndPlot) {
     const fs::path base = fs::path(out) / name / name;
     EXPECT_TRUE(StartsWith(base.string() + ".png", "\x89PNG")) << base;
     EXPECT_TRUE(StartsWith(base.string() + ".pdf", "%PDF")) << base;
+  }
+  // The IS figure of fig10 (run above, outside the `all` listing).
+  ASSERT_EQ(std::system((test::SourceDir() + "/tools/plot " + dir + "/fig10 >/dev/null").c_str()),
+            0);
+  EXPECT_TRUE(StartsWith(dir + "/fig10/fig10.png", "\x89PNG"));
+  // The office figure (SR panels, and bars for the curves with several targets), drawn from
+  // fig11's curves under an office experiment.json (running office itself takes minutes).
+  {
+    const fs::path office = fs::path(dir) / "office-plot";
+    fs::create_directories(office);
+    auto curve = [](const std::string& label, const std::string& panel, const std::string& series,
+                    const nlohmann::json& targets) {
+      return nlohmann::json{{"label", label},    {"directory", "../fig11/" + label},
+                            {"panels", {panel}}, {"series", series},
+                            {"legend", series},  {"style", "solid"},
+                            {"targets", targets}};
+    };
+    const auto one = nlohmann::json::parse("[[14, 16]]"),
+               two = nlohmann::json::parse("[[1, 1], [2, 2]]");
+    nlohmann::json oj{
+        {"experiment", "office"},
+        {"figure", "beyond the paper"},
+        {"description", "plot test"},
+        {"plot", "office"},
+        {"curves",
+         {curve("il", "One target, M = 4", "IL", one), curve("cc", "One target, M = 4", "CC", one),
+          curve("cc", "Three targets, M = 4", "MAB", two),
+          curve("dc_bestabs", "Three targets, M = 4", "Random", two)}}};
+    WriteFileAtomic((office / "experiment.json").string(), oj.dump(2));
+    ASSERT_EQ(
+        std::system((test::SourceDir() + "/tools/plot " + office.string() + " >/dev/null").c_str()),
+        0);
+    EXPECT_TRUE(StartsWith((office / "office.png").string(), "\x89PNG"));
+    EXPECT_TRUE(StartsWith((office / "office.pdf").string(), "%PDF"));
   }
   // A single `drnsim run` directory (a curve's) works too, and the IS plot with it.
   const std::string run = dir + "/fig11/cc";

@@ -34,21 +34,27 @@ enum class PlotKind {
   kIs,            ///< Fig. 10: IS vs time over the first two episodes
   kSr,            ///< Figs. 11–13: SR vs episode with 95 % bands
   kSrBars,        ///< Fig. 14: final SR per strategy (series) and configuration (panel)
+  kOffice,        ///< office: SR vs episode per panel, and final SR per strategy (bars) for the
+                  ///< curves with several targets
 };
 const char* ToString(PlotKind k);
 
 struct ExperimentSpec {
-  std::string name;         ///< the CLI's name: fig4 … fig14
-  std::string figure;       ///< "Fig. 11"
+  std::string name;         ///< the CLI's name: fig4 … fig14, office
+  std::string figure;       ///< "Fig. 11" ("beyond the paper" for office)
   std::string description;  ///< what the paper's figure shows and the setting
   PlotKind plot = PlotKind::kSr;
   std::vector<CurveSpec> curves;
 };
 
-/// fig4 … fig14, in order.
+/// fig4 … fig14, in order: the paper's experiments, the ones `all` runs.
 std::vector<std::string> ExperimentNames();
 
-/// The experiment of that name (InputError listing the names otherwise).
+/// The experiments beyond the paper, not part of `all` (their cost, docs/experiments.md):
+/// `office` (the Fig. 11 and Fig. 14 settings on cpr_office).
+std::vector<std::string> ExtraExperimentNames();
+
+/// The experiment of that name, paper's or extra (InputError listing the names otherwise).
 ExperimentSpec GetExperiment(const std::string& name);
 
 struct ExperimentOptions {

@@ -1,0 +1,112 @@
+#include "sweep_command.h"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "drnsim/core/error.h"
+#include "drnsim/sweep/mpi_session.h"
+#include "drnsim/sweep/sweep_run.h"
+#include "drnsim/sweep/sweep_spec.h"
+
+namespace drnsim::cli {
+namespace fs = std::filesystem;
+
+namespace {
+struct SweepArgs {
+  std::string file;
+  std::string out;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool resume = false;
+  bool list = false;
+  bool quiet = false;
+};
+
+// DRNSIM_SWEEP_TEST_DIE_AFTER=RANK:N — rank RANK kills itself after storing N units (the
+// crash test of docs/scale-out.md); unset or another rank: 0 (never).
+int DieAfterUnits(int rank) {
+  const char* env = std::getenv("DRNSIM_SWEEP_TEST_DIE_AFTER");
+  if (env == nullptr || *env == '\0') return 0;
+  int r = -1, n = 0;
+  if (std::sscanf(env, "%d:%d", &r, &n) != 2 || r < 0 || n < 1)
+    ThrowInputError("DRNSIM_SWEEP_TEST_DIE_AFTER", 0, "", fmt::format("'{}'", env),
+                    "RANK:N (rank RANK stops dead after N units; a test hook)");
+  return r == rank ? n : 0;
+}
+
+std::string ListText(const sweep::SweepSpec& spec) {
+  std::string out =
+      fmt::format("{} points, {} units; scene {}{}\n", spec.points.size(), spec.NumUnits(),
+                  spec.scene, spec.config_file.empty() ? "" : ", config " + spec.config_file);
+  for (const auto& p : spec.points) {
+    std::string values;
+    for (const auto& [k, v] : p.params) values += fmt::format(" {}={}", k, v);
+    out += fmt::format("{}  mc_runs={}{}{}\n", p.id, p.config.mc_runs, values,
+                       p.scene != spec.scene ? "  scene=" + p.scene : "");
+  }
+  return out;
+}
+}  // namespace
+
+void AddSweepCommand(CLI::App& app) {
+  auto args = std::make_shared<SweepArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep",
+      "Run a parameter sweep: every point of a grid or zipped lists of config values a Monte "
+      "Carlo mission in DIR/points/<id>/, plus DIR/index.csv and DIR/summary.json; threads in "
+      "one process, or every rank of `mpirun -n P drnsim sweep ...` (docs/scale-out.md)");
+  cmd->add_option("SWEEP", args->file, "sweep file (YAML, docs/scale-out.md)")->required();
+  cmd->add_option("--out", args->out, "sweep directory, shared by every rank (default: out/STEM)");
+  cmd->add_flag("--resume", args->resume,
+                "keep the finished units stored in --out and run only the others");
+  cmd->add_option("--threads", args->threads,
+                  "worker threads per process (default: all cores; 1 per MPI rank)");
+  cmd->add_option("--set", args->sets,
+                  "override a config key for every point: key=value (repeatable; not a swept key)");
+  cmd->add_flag("--list", args->list, "print the points and exit");
+  cmd->add_flag("--quiet", args->quiet, "no progress output");
+  cmd->callback([args] {
+    const int launcher_rank = sweep::LauncherRank();
+    if (args->threads < 0)
+      ThrowInputError("--threads", 0, "", fmt::format("{}", args->threads),
+                      "N >= 1 (0: the default)");
+    sweep::SweepSpec spec;
+    try {
+      spec = sweep::LoadSweepFile(args->file, args->sets);
+    } catch (const InputError&) {
+      // Every rank reads the same file and finds the same error: rank 0 reports it.
+      if (launcher_rank != 0) std::exit(2);
+      throw;
+    }
+    if (args->list) {
+      if (launcher_rank == 0) fmt::print("{}", ListText(spec));
+      return;
+    }
+    sweep::SweepOptions opt;
+    opt.out_dir =
+        args->out.empty() ? (fs::path("out") / fs::path(args->file).stem()).string() : args->out;
+    opt.resume = args->resume;
+    opt.threads = args->threads;
+    opt.progress = !args->quiet;
+    opt.die_after_units = DieAfterUnits(launcher_rank);
+
+    sweep::MpiSession mpi;  // MPI only under an MPI launcher
+    const sweep::SweepOutcome outcome = sweep::RunSweep(spec, opt, &mpi);
+    if (!outcome.coordinator) return;
+    fmt::print("{}", sweep::SweepTable(spec, outcome));
+    fmt::print(
+        "{} points, {} units ({} stored before) on {} rank{} x {} thread{}: {:.1f} s, {:.1f} CPU "
+        "s, idle at the end {:.1f} %; results in {}\n",
+        spec.points.size(), outcome.units_total, outcome.units_resumed, outcome.ranks,
+        outcome.ranks == 1 ? "" : "s", outcome.threads, outcome.threads == 1 ? "" : "s",
+        outcome.wall_s, outcome.cpu_s, 100.0 * outcome.idle_end_fraction, opt.out_dir);
+  });
+}
+
+}  // namespace drnsim::cli
