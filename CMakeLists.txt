@@ -4,8 +4,7 @@ project(drnsim VERSION 0.1.0 LANGUAGES CXX)
 # drnsim — dynamic radar network simulator.
 # Module graph (one library per folder of src/, dependencies one-way; docs/architecture.md):
 #   core → scene → {geometry, physics} → grid → sensing → mapping → learning → mission
-#        → experiment → cli
-# Modules not yet written are not listed below.
+#        → experiment → {sweep (MPI), viewer, python} → cli
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

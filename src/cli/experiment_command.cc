@@ -35,12 +35,14 @@ struct ExperimentArgs {
 
 std::string ListText() {
   std::string out;
-  for (const auto& name : experiment::ExperimentNames()) {
+  auto add = [&out](const std::string& name) {
     experiment::ExperimentSpec e = experiment::GetExperiment(name);
     out += fmt::format("{:<6} {:<8} {} curves, plot {}: {}\n", e.name, e.figure, e.curves.size(),
                        experiment::ToString(e.plot), e.description);
-  }
-  out += "all    runs every experiment into DIR/<name>/\n";
+  };
+  for (const auto& name : experiment::ExperimentNames()) add(name);
+  out += "all    runs every experiment above into DIR/<name>/\n";
+  for (const auto& name : experiment::ExtraExperimentNames()) add(name);  // not in `all`
   return out;
 }
 }  // namespace
@@ -106,7 +108,8 @@ void AddExperimentCommand(CLI::App& app) {
     if (args->name.empty())
       ThrowInputError(
           "experiment", 0, "NAME", "nothing",
-          fmt::format("one of: {}, all", fmt::join(experiment::ExperimentNames(), ", ")));
+          fmt::format("one of: {}, all, {}", fmt::join(experiment::ExperimentNames(), ", "),
+                      fmt::join(experiment::ExtraExperimentNames(), ", ")));
     std::vector<std::string> names;
     if (args->name == "all")
       names = experiment::ExperimentNames();
