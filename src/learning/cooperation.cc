@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <utility>
 
 #include "drnsim/core/error.h"
@@ -197,7 +199,113 @@ double QSharing::Combine(double own, double best) const {
   return params_.scheme == CooperationScheme::kAvgQ ? 0.5 * (best + own) : best;  // eq. 17
 }
 
+void QSharing::EnableWriteTracking() {
+  if (!IsDistributed(params_.scheme) || params_.scope != ShareScope::kWholeTable) return;
+  const size_t rows = static_cast<size_t>(num_tasks_) * static_cast<size_t>(num_states_);
+  tracking_ = true;
+  tracking_ready_ = false;
+  row_live_.assign(rows, 0);
+  live_rows_.clear();
+  live_rows_.reserve(rows);
+}
+
+namespace {
+inline bool SameBits(double a, double b) {
+  return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b);
+}
+}  // namespace
+
+// A value v held by every table is left unchanged by eqs. 15–17 under any mask iff the fold
+// starts at v (Init), folding v again keeps v (Step), and f(v, v) = v; then every fold over
+// any number of senders holding v gives v. False for eq. 16 literal on v < 0 (or −0).
+bool QSharing::SettledEntry(double v) const {
+  const bool max_q = params_.scheme == CooperationScheme::kMaxQ;
+  const double init = max_q ? v : BestAbsInit(params_.best_abs, v);
+  const double step = max_q ? std::max(init, v) : BestAbsStep(params_.best_abs, init, v);
+  return SameBits(init, v) && SameBits(step, v) && SameBits(Combine(v, v), v);
+}
+
+void QSharing::PruneLiveRows(const TeamQTables& tables, bool all_rows) {
+  auto settled = [&](uint32_t r) {
+    const double* first = tables.table(0).values().data() + static_cast<size_t>(r) * kNumActions;
+    for (int j = 1; j < num_uavs_; ++j) {
+      const double* other = tables.table(j).values().data() + static_cast<size_t>(r) * kNumActions;
+      if (std::memcmp(first, other, kNumActions * sizeof(double)) != 0) return false;
+    }
+    for (int a = 0; a < kNumActions; ++a)
+      if (!SettledEntry(first[a])) return false;
+    return true;
+  };
+  if (all_rows) {
+    live_rows_.clear();
+    for (uint32_t r = 0; r < row_live_.size(); ++r) {
+      row_live_[r] = settled(r) ? 0 : 1;
+      if (row_live_[r] != 0) live_rows_.push_back(r);
+    }
+    return;
+  }
+  size_t kept = 0;
+  for (const uint32_t r : live_rows_) {
+    if (settled(r)) {
+      row_live_[r] = 0;
+    } else {
+      live_rows_[kept++] = r;
+    }
+  }
+  live_rows_.resize(kept);
+}
+
+// The whole-table exchange restricted to live_rows_: per entry the same fold, over the same
+// senders in the same order, as ExchangeWholeTable.
+void QSharing::ExchangeLiveRows(TeamQTables& tables, const NeighbourMask& mask) {
+  const size_t rows = live_rows_.size();
+  constexpr size_t A = kNumActions;
+  auto snap = [&](int owner, size_t idx) {
+    return snapshot_.data() + (static_cast<size_t>(owner) * rows + idx) * A;
+  };
+  for (int j = 0; j < num_uavs_; ++j) {
+    const double* v = tables.table(j).values().data();
+    for (size_t idx = 0; idx < rows; ++idx)
+      std::memcpy(snap(j, idx), v + static_cast<size_t>(live_rows_[idx]) * A, A * sizeof(double));
+  }
+  const bool max_q = params_.scheme == CooperationScheme::kMaxQ;
+  const BestAbsMode mode = params_.best_abs;
+  for (int i = 0; i < num_uavs_; ++i) {
+    double* table = tables.table(i).values().data();
+    if (!max_q && mode == BestAbsMode::kLiteral) {
+      for (size_t idx = 0; idx < rows; ++idx) {
+        double* out = table + static_cast<size_t>(live_rows_[idx]) * A;
+        for (size_t a = 0; a < A; ++a) out[a] = std::abs(out[a]);
+      }
+    }
+    for (int j = 0; j < num_uavs_; ++j) {
+      if (j == i || !mask.heard(i, j)) continue;
+      for (size_t idx = 0; idx < rows; ++idx) {
+        double* out = table + static_cast<size_t>(live_rows_[idx]) * A;
+        const double* other = snap(j, idx);
+        if (max_q) {
+          for (size_t a = 0; a < A; ++a) out[a] = std::max(out[a], other[a]);  // eq. 15
+        } else {
+          for (size_t a = 0; a < A; ++a) out[a] = BestAbsStep(mode, out[a], other[a]);  // eq. 16
+        }
+      }
+    }
+    if (params_.scheme == CooperationScheme::kAvgQ) {
+      for (size_t idx = 0; idx < rows; ++idx) {
+        double* out = table + static_cast<size_t>(live_rows_[idx]) * A;
+        const double* own = snap(i, idx);
+        for (size_t a = 0; a < A; ++a) out[a] = Combine(own[a], out[a]);  // eq. 17
+      }
+    }
+  }
+}
+
 void QSharing::ExchangeWholeTable(TeamQTables& tables, const NeighbourMask& mask) {
+  if (tracking_ && tracking_ready_) {
+    ExchangeLiveRows(tables, mask);
+    PruneLiveRows(tables, false);
+    return;
+  }
   const size_t n = tables.table(0).size();
   // Synchronous: every UAV reads the tables as they were before this exchange.
   for (int j = 0; j < num_uavs_; ++j) {
@@ -225,6 +333,10 @@ void QSharing::ExchangeWholeTable(TeamQTables& tables, const NeighbourMask& mask
     if (params_.scheme == CooperationScheme::kAvgQ) {
       for (size_t e = 0; e < n; ++e) out[e] = Combine(own[e], out[e]);  // eq. 17
     }
+  }
+  if (tracking_) {
+    PruneLiveRows(tables, true);
+    tracking_ready_ = true;
   }
 }
 

@@ -161,7 +161,10 @@ struct MissionRun::Impl {
       uavs.back().scan.range_m.assign(static_cast<size_t>(world.radar.num_beams),
                                       sensing::ScanVector::kNoReturn);
     }
-    if (distributed) sharing = learning::QSharing(c.cooperation, M, num_tasks, g.num_cells());
+    if (distributed) {
+      sharing = learning::QSharing(c.cooperation, M, num_tasks, g.num_cells());
+      sharing.EnableWriteTracking();  // every Q write below calls NoteWritten
+    }
     for (auto& u : uavs) belief_ptrs.push_back(&u.belief);
     available.reserve(static_cast<size_t>(T));
     if (multi && c.assignment == Assignment::kMab) bandits = learning::TaskBandits(M, T, c.mab);
@@ -360,6 +363,7 @@ struct MissionRun::Impl {
         ++result.obstacle_hits;
         learning::QLearningUpdate(table, config.q, target, u.cell, a,
                                   config.reward.obstacle_penalty, u.cell);
+        if (distributed) sharing.NoteWritten({target, u.cell});
         learning::ActionMask open = 0;
         for (int b = 0; b < grid::kNumActions; ++b)
           if (!world.traversability->IsBlocked(u.cell, static_cast<Action>(b)))
@@ -552,6 +556,7 @@ struct MissionRun::Impl {
         else
           learning::QLearningUpdate(q.table(i), config.q, target, prev[si], action[si], reward[si],
                                     u.cell);
+        if (distributed) sharing.NoteWritten({target, prev[si]});
       }
       if (multi) {
         // success with several targets: every target found (eq. 25), checked below

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numeric>
 #include <vector>
@@ -234,6 +235,60 @@ TEST(Exchange, MatchesReferenceForEverySchemeAndMask) {
                 << ToString(s) << " " << ToString(mode) << " mask " << bits << " uav " << i
                 << " entry " << e;
           }
+        }
+      }
+    }
+  }
+}
+
+// Write tracking is a cache: over a long random history (sparse writes announced with
+// NoteWritten, masks that change between full, partial and empty), the tracked exchange
+// leaves every table bit-identical to the full exchange of an untracked twin, for every
+// scheme and variant — and with everyone connected it keeps no row live once the tables
+// agree (that is where the saving is).
+TEST(Exchange, WriteTrackingEqualsFullExchange) {
+  const int m = 4, tasks = 2, states = 30;
+  for (Scheme s : {Scheme::kMaxQ, Scheme::kBestAbs, Scheme::kAvgQ}) {
+    for (BestAbsMode mode : {BestAbsMode::kSigned, BestAbsMode::kLiteral}) {
+      RandomStream rng(11, {static_cast<uint64_t>(StreamPurpose::kTest), static_cast<uint64_t>(s),
+                            static_cast<uint64_t>(mode)});
+      TeamQTables tracked(m, tasks, states, false), full(m, tasks, states, false);
+      QSharing a(Params(s, mode), m, tasks, states), b(Params(s, mode), m, tasks, states);
+      a.EnableWriteTracking();
+      for (int step = 1; step <= 400; ++step) {
+        const int writes = static_cast<int>(rng.UniformInt(4));
+        for (int w = 0; w < writes; ++w) {
+          const int uav = static_cast<int>(rng.UniformInt(m));
+          const RowKey key{static_cast<TaskId>(rng.UniformInt(tasks)),
+                           static_cast<StateId>(rng.UniformInt(states))};
+          const int action = static_cast<int>(rng.UniformInt(kNumActions));
+          const uint32_t kind = rng.UniformInt(5);
+          const double v = kind == 0 ? -1.0 : kind == 1 ? 0.0 : 4.0 * rng.Uniform01() - 2.0;
+          tracked.table(uav).at(key.task, key.state, action) = v;
+          full.table(uav).at(key.task, key.state, action) = v;
+          a.NoteWritten(key);
+        }
+        // Phases: everyone connected, a random partial mask, nobody.
+        const int phase = (step / 50) % 3;
+        const NeighbourMask mask =
+            phase == 0   ? NeighbourMask(m)
+            : phase == 1 ? MaskFromBits(m, static_cast<uint32_t>(rng.UniformInt(1u << 12)))
+                         : NeighbourMask(m, false);
+        a.Exchange(tracked, mask, NoKeys(m));
+        b.Exchange(full, mask, NoKeys(m));
+        for (int i = 0; i < m; ++i) {
+          const auto x = tracked.table(i).values();
+          const auto y = full.table(i).values();
+          ASSERT_TRUE(std::equal(x.begin(), x.end(), y.begin(),
+                                 [](double p, double q) {
+                                   return std::bit_cast<uint64_t>(p) == std::bit_cast<uint64_t>(q);
+                                 }))
+              << ToString(s) << " " << ToString(mode) << " step " << step << " uav " << i;
+        }
+        if (phase == 0 && s != Scheme::kAvgQ) {
+          // One exchange among all makes every table equal under MaxQ and BestAbs-Q (both
+          // variants: literal leaves only magnitudes, which are settled).
+          EXPECT_EQ(a.num_live_rows(), 0u) << ToString(s) << " step " << step;
         }
       }
     }

@@ -180,8 +180,36 @@ class QSharing {
   bool AfterStep(int step, TeamQTables& tables, const NeighbourMask& mask,
                  std::span<const RowKey> keys);
 
+  /// Write tracking for the whole-table exchange (a cache, results unchanged). Once enabled,
+  /// the caller promises to announce with NoteWritten every row it writes in any table
+  /// between two exchanges. The first exchange after enabling is a full one; it leaves the
+  /// list of *live* rows: those on which the tables differ, or that f would still change
+  /// (eq. 16 literal on a negative entry). Every other row is equal in all tables and a
+  /// fixed point of eqs. 15–17 under any neighbour mask, so later exchanges combine only
+  /// the live rows and the announced ones: O(M² · rows touched) instead of O(M² · table)
+  /// per step, with the same bits (each entry is folded over the same senders in the same
+  /// order as the full exchange).
+  void EnableWriteTracking();
+  /// Row `key` of some UAV's table may have changed since the last exchange.
+  void NoteWritten(RowKey key) {
+    if (!tracking_) return;
+    const size_t r = static_cast<size_t>(key.task) * static_cast<size_t>(num_states_) +
+                     static_cast<size_t>(key.state);
+    DRNSIM_DEMAND(r < row_live_.size());
+    if (row_live_[r] == 0) {
+      row_live_[r] = 1;
+      live_rows_.push_back(static_cast<uint32_t>(r));
+    }
+  }
+  /// Rows the next tracked exchange will combine (for tests and diagnostics).
+  size_t num_live_rows() const { return live_rows_.size(); }
+
  private:
   void ExchangeWholeTable(TeamQTables& tables, const NeighbourMask& mask);
+  void ExchangeLiveRows(TeamQTables& tables, const NeighbourMask& mask);
+  /// After a tracked exchange: keeps in live_rows_ only the rows that are not settled.
+  void PruneLiveRows(const TeamQTables& tables, bool all_rows);
+  bool SettledEntry(double v) const;
   void ExchangeRows(TeamQTables& tables, const NeighbourMask& mask, std::span<const RowKey> keys);
   double Combine(double own, double best_signed_or_abs) const;
 
@@ -190,6 +218,11 @@ class QSharing {
   int num_tasks_ = 0;
   int num_states_ = 0;
   std::vector<double> snapshot_;  ///< whole tables (num_uavs × size) or rows (num_uavs² × A)
+  // Write tracking (whole-table scope): row_live_[r] = 1 iff r is in live_rows_.
+  bool tracking_ = false;
+  bool tracking_ready_ = false;  ///< a full exchange has built live_rows_
+  std::vector<uint8_t> row_live_;
+  std::vector<uint32_t> live_rows_;  ///< capacity = every row: push_back never allocates
 };
 
 }  // namespace drnsim::learning
