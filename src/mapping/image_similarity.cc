@@ -247,6 +247,20 @@ ImageSimilarity ImageSimilarityEvaluator::EvaluateRaster(IsFree is_free, IsOccup
   return is;
 }
 
+// One cell of pass 1: counts and truth-cost sums of the estimate's classes (without branches),
+// and the cell's (D0, D1) sources: 0 where the class holds, INF elsewhere.
+inline void ImageSimilarityEvaluator::AddEstimateCell(bool is_free, bool is_occupied, int32_t cost0,
+                                                      int32_t cost1, int16_t* pair,
+                                                      EstimateSums& est) {
+  const int32_t c0 = is_free ? 1 : 0, c1 = is_occupied ? 1 : 0;
+  est.count[0] += c0;
+  est.count[1] += c1;
+  est.cost[0] += cost0 & -c0;
+  est.cost[1] += cost1 & -c1;
+  pair[0] = static_cast<int16_t>(kInf16 & (c0 - 1));
+  pair[1] = static_cast<int16_t>(kInf16 & (c1 - 1));
+}
+
 template <class IsFree, class IsOccupied>
 ImageSimilarityEvaluator::EstimateSums ImageSimilarityEvaluator::ClassesToSources(
     IsFree is_free, IsOccupied is_occupied) {
@@ -258,13 +272,7 @@ ImageSimilarityEvaluator::EstimateSums ImageSimilarityEvaluator::ClassesToSource
     int16_t* row = rows_.data() + 2 * row_cells_ * y;
     for (size_t x = 0; x < w; ++x) {
       const size_t i = y * w + x;
-      const int32_t c0 = is_free(i) ? 1 : 0, c1 = is_occupied(i) ? 1 : 0;
-      est.count[0] += c0;
-      est.count[1] += c1;
-      est.cost[0] += cost0[i] & -c0;
-      est.cost[1] += cost1[i] & -c1;
-      row[2 * x] = static_cast<int16_t>(kInf16 & (c0 - 1));
-      row[2 * x + 1] = static_cast<int16_t>(kInf16 & (c1 - 1));
+      AddEstimateCell(is_free(i), is_occupied(i), cost0[i], cost1[i], row + 2 * x, est);
     }
   }
   return est;
@@ -310,15 +318,8 @@ ImageSimilarityEvaluator::EstimateSums ImageSimilarityEvaluator::ThresholdsToSou
     est.count[1] += int64_t{n1[0]} + n1[1] + n1[2] + n1[3];
     est.cost[0] += int64_t{s0[0]} + s0[1] + s0[2] + s0[3];
     est.cost[1] += int64_t{s1[0]} + s1[1] + s1[2] + s1[3];
-    for (size_t x = w4; x < w; ++x) {
-      const int32_t c0 = v[x] <= free_max ? 1 : 0, c1 = v[x] > occupied_min ? 1 : 0;
-      est.count[0] += c0;
-      est.count[1] += c1;
-      est.cost[0] += k0[x] & -c0;
-      est.cost[1] += k1[x] & -c1;
-      row[2 * x] = static_cast<int16_t>(kInf16 & (c0 - 1));
-      row[2 * x + 1] = static_cast<int16_t>(kInf16 & (c1 - 1));
-    }
+    for (size_t x = w4; x < w; ++x)
+      AddEstimateCell(v[x] <= free_max, v[x] > occupied_min, k0[x], k1[x], row + 2 * x, est);
   }
   return est;
 #else

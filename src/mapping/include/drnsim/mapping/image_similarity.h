@@ -96,6 +96,8 @@ class ImageSimilarityEvaluator {
     int64_t count[2] = {0, 0};
     int64_t cost[2] = {0, 0};
   };
+  static void AddEstimateCell(bool is_free, bool is_occupied, int32_t cost0, int32_t cost1,
+                              int16_t* pair, EstimateSums& est);
   /// Pass 1 of the separable path: classes, EstimateSums and the transforms' sources in rows_.
   template <class IsFree, class IsOccupied>
   EstimateSums ClassesToSources(IsFree is_free, IsOccupied is_occupied);
