@@ -17,12 +17,6 @@ namespace drnsim::physics {
 
 namespace {
 
-btVector3 ToBt(const Eigen::Vector3d& v) {
-  return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()),
-                   static_cast<btScalar>(v.z()));
-}
-Eigen::Vector3d ToEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
-
 btTransform Translation(const Eigen::Vector3d& p) {
   btTransform t;
   t.setIdentity();  // spheres do not rotate: identity basis everywhere

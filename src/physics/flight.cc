@@ -16,12 +16,6 @@ namespace drnsim::physics {
 
 namespace {
 
-btVector3 ToBt(const Eigen::Vector3d& v) {
-  return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()),
-                   static_cast<btScalar>(v.z()));
-}
-Eigen::Vector3d ToEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
-
 // An angle wrapped into (−π, π].
 double WrapAngle(double a) {
   a = std::remainder(a, 2 * std::numbers::pi);  // [−π, π]
