@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common_options.h"
 #include "drnsim/core/error.h"
 #include "drnsim/experiment/experiments.h"
 
@@ -23,14 +24,10 @@ namespace fs = std::filesystem;
 namespace {
 struct ExperimentArgs {
   std::string name;
-  std::vector<std::string> sets;
-  std::string out;
-  int mc = 0;
-  int threads = 0;
+  CommonOptions common;
   bool plot = false;
   bool resume = false;
   bool list = false;
-  bool quiet = false;
 };
 
 std::string ListText() {
@@ -89,17 +86,14 @@ void AddExperimentCommand(CLI::App& app) {
       "Run one of the paper's experiments (fig4 … fig14, or all): every curve a Monte Carlo "
       "mission in DIR/<curve>/, plus DIR/experiment.json (docs/experiments.md)");
   cmd->add_option("NAME", args->name, "fig4 … fig14, or all");
-  cmd->add_option("--mc", args->mc,
-                  "Monte Carlo runs per curve (default 50; Figs. 4–9 fix one run)");
-  cmd->add_option("--out", args->out, "result directory (default: out/NAME)");
-  cmd->add_option("--threads", args->threads, "worker threads (default: all cores)");
-  cmd->add_option("--set", args->sets,
-                  "override a config key for every curve: key=value (repeatable)");
+  AddMc(cmd, args->common, "Monte Carlo runs per curve (default 50; Figs. 4–9 fix one run)");
+  AddSetOutThreadsQuiet(
+      cmd, args->common, "override a config key for every curve: key=value (repeatable)",
+      "result directory (default: out/NAME)", "worker threads (default: all cores)");
   cmd->add_flag("--resume", args->resume,
                 "skip finished curves and continue partial ones in the result directory");
   cmd->add_flag("--plot", args->plot, "draw the figure with tools/plot afterwards");
   cmd->add_flag("--list", args->list, "list the experiments and exit");
-  cmd->add_flag("--quiet", args->quiet, "no progress output");
   cmd->callback([args] {
     if (args->list) {
       fmt::print("{}", ListText());
@@ -115,15 +109,16 @@ void AddExperimentCommand(CLI::App& app) {
       names = experiment::ExperimentNames();
     else
       experiment::GetExperiment(args->name);  // an unknown name fails before any work
-    if (args->mc < 0) ThrowInputError("--mc", 0, "", fmt::format("{}", args->mc), "N >= 1");
+    const CommonOptions& common = args->common;
+    ValidateCommonOptions(common);
 
     experiment::ExperimentOptions opt;
-    opt.out_dir = args->out.empty() ? (fs::path("out") / args->name).string() : args->out;
-    if (args->mc > 0) opt.mc_runs = args->mc;
-    opt.threads = args->threads;
+    opt.out_dir = common.out.empty() ? (fs::path("out") / args->name).string() : common.out;
+    if (common.mc > 0) opt.mc_runs = common.mc;
+    opt.threads = common.threads;
     opt.resume = args->resume;
-    opt.progress = !args->quiet;
-    opt.sets = args->sets;
+    opt.progress = !common.quiet;
+    opt.sets = common.sets;
 
     if (names.empty()) {
       auto outcome = experiment::RunExperiment(experiment::GetExperiment(args->name), opt);

@@ -6,6 +6,7 @@
 #include <ctime>
 #include <filesystem>
 
+#include "common_options.h"
 #include "drnsim/core/error.h"
 #include "drnsim/experiment/monte_carlo.h"
 #include "drnsim/experiment/result_files.h"
@@ -18,13 +19,9 @@ namespace {
 struct RunArgs {
   std::string scene;
   std::string config;
-  std::vector<std::string> sets;
-  std::string out;
   std::string resume;
   int64_t seed = -1;
-  int mc = 0;
-  int threads = 0;
-  bool quiet = false;
+  CommonOptions common;
 };
 
 std::string DefaultOutDir(const std::string& scene) {
@@ -46,18 +43,19 @@ void AddRunCommand(CLI::App& app) {
       "N_MC = 50) and print its success-rate table");
   run->add_option("SCENE", args->scene, "scene file or built-in name (default: paper-single)");
   run->add_option("--config", args->config, "mission config YAML (docs/config.md)");
-  run->add_option("--set", args->sets, "override a config key: key=value (repeatable)");
-  run->add_option("--out", args->out, "result directory (default: out/run-SCENE-TIME)");
+  AddSetOutThreadsQuiet(run, args->common, "override a config key: key=value (repeatable)",
+                        "result directory (default: out/run-SCENE-TIME)",
+                        "worker threads (default: all cores)");
   run->add_option("--resume", args->resume,
                   "continue the run stored in this directory (its config.yaml)");
   run->add_option("--seed", args->seed, "random seed (config key seed)");
-  run->add_option("--mc", args->mc, "Monte Carlo runs (config key mc_runs)");
-  run->add_option("--threads", args->threads, "worker threads (default: all cores)");
-  run->add_flag("--quiet", args->quiet, "no progress output");
+  AddMc(run, args->common, "Monte Carlo runs (config key mc_runs)");
   run->callback([args] {
+    const CommonOptions& common = args->common;
+    ValidateCommonOptions(common);
     std::string config_path = args->config;
-    std::vector<std::string> sets = args->sets;
-    std::string out = args->out;
+    std::vector<std::string> sets = common.sets;
+    std::string out = common.out;
     const bool resume = !args->resume.empty();
     if (resume) {
       if (!config_path.empty() || !out.empty())
@@ -70,16 +68,16 @@ void AddRunCommand(CLI::App& app) {
                         "a directory written by drnsim run");
     }
     if (args->seed >= 0) sets.push_back(fmt::format("seed={}", args->seed));
-    if (args->mc > 0) sets.push_back(fmt::format("mc_runs={}", args->mc));
+    if (common.mc > 0) sets.push_back(fmt::format("mc_runs={}", common.mc));
     mission::MissionConfig config = mission::LoadMissionConfig(config_path, sets);
-    if (args->threads > 0) config.threads = args->threads;
+    if (common.threads > 0) config.threads = common.threads;
     std::string scene = !args->scene.empty()    ? args->scene
                         : !config.scene.empty() ? config.scene
                                                 : std::string(scene::kDefaultSceneName);
     if (out.empty()) out = DefaultOutDir(scene);
 
     auto model = grid::GridModel::Load(scene);
-    if (!args->quiet)
+    if (!common.quiet)
       fmt::print(stderr,
                  "drnsim run: scene {}, M = {}, {}, eta = {}, xi = {}/{}, N_MC = {}, "
                  "N_ep = {}, K = {}, radar {} m noise {}, {} mode\n",
@@ -92,7 +90,7 @@ void AddRunCommand(CLI::App& app) {
     opt.out_dir = out;
     opt.resume = resume;
     opt.threads = config.threads;
-    opt.progress = !args->quiet;
+    opt.progress = !common.quiet;
     opt.scene_name = scene;
     auto mc = experiment::RunMonteCarlo(*world, config, opt);
     experiment::WriteMonteCarloOutputs(out, *world, config, mc, scene);

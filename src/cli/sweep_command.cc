@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common_options.h"
 #include "drnsim/core/error.h"
 #include "drnsim/sweep/mpi_session.h"
 #include "drnsim/sweep/sweep_run.h"
@@ -20,12 +21,9 @@ namespace fs = std::filesystem;
 namespace {
 struct SweepArgs {
   std::string file;
-  std::string out;
-  std::vector<std::string> sets;
-  int threads = 0;
+  CommonOptions common;
   bool resume = false;
   bool list = false;
-  bool quiet = false;
 };
 
 // DRNSIM_SWEEP_TEST_DIE_AFTER=RANK:N — rank RANK kills itself after storing N units (the
@@ -62,23 +60,21 @@ void AddSweepCommand(CLI::App& app) {
       "Carlo mission in DIR/points/<id>/, plus DIR/index.csv and DIR/summary.json; threads in "
       "one process, or every rank of `mpirun -n P drnsim sweep ...` (docs/scale-out.md)");
   cmd->add_option("SWEEP", args->file, "sweep file (YAML, docs/scale-out.md)")->required();
-  cmd->add_option("--out", args->out, "sweep directory, shared by every rank (default: out/STEM)");
+  AddSetOutThreadsQuiet(
+      cmd, args->common,
+      "override a config key for every point: key=value (repeatable; not a swept key)",
+      "sweep directory, shared by every rank (default: out/STEM)",
+      "worker threads per process (default: all cores; 1 per MPI rank)");
   cmd->add_flag("--resume", args->resume,
                 "keep the finished units stored in --out and run only the others");
-  cmd->add_option("--threads", args->threads,
-                  "worker threads per process (default: all cores; 1 per MPI rank)");
-  cmd->add_option("--set", args->sets,
-                  "override a config key for every point: key=value (repeatable; not a swept key)");
   cmd->add_flag("--list", args->list, "print the points and exit");
-  cmd->add_flag("--quiet", args->quiet, "no progress output");
   cmd->callback([args] {
     const int launcher_rank = sweep::LauncherRank();
-    if (args->threads < 0)
-      ThrowInputError("--threads", 0, "", fmt::format("{}", args->threads),
-                      "N >= 1 (0: the default)");
+    const CommonOptions& common = args->common;
+    ValidateCommonOptions(common);
     sweep::SweepSpec spec;
     try {
-      spec = sweep::LoadSweepFile(args->file, args->sets);
+      spec = sweep::LoadSweepFile(args->file, common.sets);
     } catch (const InputError&) {
       // Every rank reads the same file and finds the same error: rank 0 reports it.
       if (launcher_rank != 0) std::exit(2);
@@ -90,10 +86,10 @@ void AddSweepCommand(CLI::App& app) {
     }
     sweep::SweepOptions opt;
     opt.out_dir =
-        args->out.empty() ? (fs::path("out") / fs::path(args->file).stem()).string() : args->out;
+        common.out.empty() ? (fs::path("out") / fs::path(args->file).stem()).string() : common.out;
     opt.resume = args->resume;
-    opt.threads = args->threads;
-    opt.progress = !args->quiet;
+    opt.threads = common.threads;
+    opt.progress = !common.quiet;
     opt.die_after_units = DieAfterUnits(launcher_rank);
 
     sweep::MpiSession mpi;  // MPI only under an MPI launcher

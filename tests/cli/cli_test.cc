@@ -131,6 +131,23 @@ TEST(Cli, BadScenesExitWithCode2AndANamedKey) {
   EXPECT_THAT(missing.out, HasSubstr("/no/such/file.yaml"));
 }
 
+// --threads and --mc are shared by run, experiment and sweep (common_options.h): a negative
+// value is an error naming the option on every command, before any work.
+TEST(Cli, NegativeThreadsOrMcIsAnErrorOnEveryCommand) {
+  for (const std::string cmd : {"run paper-single", "experiment fig11", "sweep no-file.yaml"}) {
+    Result t = RunDrnsim(cmd + " --threads -2");
+    EXPECT_EQ(t.exit_code, 2) << cmd << ": " << t.out;
+    EXPECT_THAT(t.out, HasSubstr("--threads")) << cmd;
+    EXPECT_THAT(t.out, HasSubstr("got -2")) << cmd;
+  }
+  for (const std::string cmd : {"run paper-single", "experiment fig11"}) {
+    Result m = RunDrnsim(cmd + " --mc -1");
+    EXPECT_EQ(m.exit_code, 2) << cmd << ": " << m.out;
+    EXPECT_THAT(m.out, HasSubstr("--mc")) << cmd;
+    EXPECT_THAT(m.out, HasSubstr("got -1")) << cmd;
+  }
+}
+
 const char* kRoomScene = R"(name: room
 geometry:
   plans:
