@@ -88,11 +88,9 @@ void BM_RadarBareRays(benchmark::State& state) {
   const TracedSetup& t = Traced();
   const size_t n_sets = t.poses.size() * 4;
   std::vector<std::vector<geometry::Ray>> sets(n_sets);
-  RadarScratch scratch;
-  std::vector<double> out(t.radar->matrix_size());
   for (size_t k = 0; k < n_sets; ++k) {
-    t.radar->Scan(t.poses[k % t.poses.size()], 90.0 * (k % 4), scratch, out);
-    sets[k] = scratch.rays;
+    sets[k].resize(static_cast<size_t>(t.radar->fan().num_rays()));
+    t.radar->FanRays(t.poses[k % t.poses.size()], 90.0 * (k % 4), sets[k]);
   }
   std::vector<geometry::Hit> hits(sets[0].size());
   size_t i = 0;

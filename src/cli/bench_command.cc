@@ -101,10 +101,12 @@ void AddBenchCommand(CLI::App& app) {
     note("traced radar scan vs bare Embree rays");
     double scan_s = SecondsPerCall(
         [&] { world->radar_model->Scan(g.Centre_m(cell), 0.0, scratch, energy); }, min_s);
-    std::vector<geometry::Hit> hits(scratch.rays.size());
+    std::vector<geometry::Ray> fan_rays(static_cast<size_t>(world->radar_model->fan().num_rays()));
+    world->radar_model->FanRays(g.Centre_m(cell), 0.0, fan_rays);
+    std::vector<geometry::Hit> hits(fan_rays.size());
     double bare_s =
-        SecondsPerCall([&] { world->model->rays().ClosestHits(scratch.rays, hits); }, min_s);
-    const double rays = double(scratch.rays.size());
+        SecondsPerCall([&] { world->model->rays().ClosestHits(fan_rays, hits); }, min_s);
+    const double rays = double(fan_rays.size());
     out.push_back({"radar_traced_rays_per_s", rays / scan_s / 1e6, "M rays/s", rays / bare_s / 1e6,
                    "bare Embree ClosestHits on the same rays (target ratio >= 0.7)", false, 0.7});
     note("cached noisy scan vs the scalar one-bin-at-a-time draw");

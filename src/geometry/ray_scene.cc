@@ -2,8 +2,13 @@
 
 #include <embree3/rtcore.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <mutex>
 #include <string>
@@ -17,6 +22,35 @@ namespace {
 // The soup's arrays are copied into Embree buffers with one memcpy each.
 static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
 static_assert(sizeof(std::array<uint32_t, 3>) == 3 * sizeof(uint32_t));
+
+// RayPacket16 is handed to rtcIntersect16 as an RTCRayHit16: the same members at the same
+// offsets.
+#define DRNSIM_SAME_OFFSET(ours, theirs) \
+  static_assert(offsetof(RayPacket16, ours) == offsetof(RTCRayHit16, theirs), #ours)
+DRNSIM_SAME_OFFSET(org_x, ray.org_x);
+DRNSIM_SAME_OFFSET(org_y, ray.org_y);
+DRNSIM_SAME_OFFSET(org_z, ray.org_z);
+DRNSIM_SAME_OFFSET(t_near, ray.tnear);
+DRNSIM_SAME_OFFSET(dir_x, ray.dir_x);
+DRNSIM_SAME_OFFSET(dir_y, ray.dir_y);
+DRNSIM_SAME_OFFSET(dir_z, ray.dir_z);
+DRNSIM_SAME_OFFSET(time, ray.time);
+DRNSIM_SAME_OFFSET(t_far, ray.tfar);
+DRNSIM_SAME_OFFSET(mask, ray.mask);
+DRNSIM_SAME_OFFSET(id, ray.id);
+DRNSIM_SAME_OFFSET(flags, ray.flags);
+DRNSIM_SAME_OFFSET(embree_ng_x, hit.Ng_x);
+DRNSIM_SAME_OFFSET(embree_ng_y, hit.Ng_y);
+DRNSIM_SAME_OFFSET(embree_ng_z, hit.Ng_z);
+DRNSIM_SAME_OFFSET(embree_u, hit.u);
+DRNSIM_SAME_OFFSET(embree_v, hit.v);
+DRNSIM_SAME_OFFSET(embree_prim_id, hit.primID);
+DRNSIM_SAME_OFFSET(embree_geom_id, hit.geomID);
+DRNSIM_SAME_OFFSET(embree_inst_id, hit.instID);
+#undef DRNSIM_SAME_OFFSET
+static_assert(offsetof(RayPacket16, active) == sizeof(RTCRayHit16));
+static_assert(alignof(RayPacket16) >= alignof(RTCRayHit16));
+static_assert(RayPacket16::kLanes == 16);
 
 const char* ErrorCodeName(RTCError code) {
   switch (code) {
@@ -129,6 +163,36 @@ inline void FillInactiveLane(RTCRay16& out, int i) {
   out.mask[i] = 0;
   out.id[i] = static_cast<unsigned>(i);
   out.flags[i] = 0;
+}
+
+// The same lanes as FillLane / FillInactiveLane, in a RayPacket16.
+inline void FillLane(const Ray& r, RayPacket16& out, int i) {
+  out.org_x[i] = r.origin.x();
+  out.org_y[i] = r.origin.y();
+  out.org_z[i] = r.origin.z();
+  out.t_near[i] = r.t_near_m;
+  out.dir_x[i] = r.direction.x();
+  out.dir_y[i] = r.direction.y();
+  out.dir_z[i] = r.direction.z();
+  out.time[i] = 0;
+  out.t_far[i] = r.t_far_m;
+  out.mask[i] = kAllMask;
+  out.id[i] = static_cast<unsigned>(i);
+  out.flags[i] = 0;
+  out.active[i] = -1;
+}
+
+inline void FillInactiveLane(RayPacket16& out, int i) {
+  out.org_x[i] = out.org_y[i] = out.org_z[i] = 0;
+  out.t_near[i] = 0;
+  out.dir_x[i] = 1;
+  out.dir_y[i] = out.dir_z[i] = 0;
+  out.time[i] = 0;
+  out.t_far[i] = -std::numeric_limits<float>::infinity();
+  out.mask[i] = 0;
+  out.id[i] = static_cast<unsigned>(i);
+  out.flags[i] = 0;
+  out.active[i] = 0;
 }
 
 // 1/|Ng|, negated when Ng points along the ray: Embree's geometric normal is cross(e1, e2) of
@@ -264,43 +328,102 @@ bool RayScene::Occluded(const Ray& ray) const {
   return r.tfar < ray.t_far_m;
 }
 
-void RayScene::ClosestHits(std::span<const Ray> rays, std::span<Hit> hits,
-                           Coherence coherence) const {
-  DRNSIM_DEMAND(rays.size() == hits.size());
+void RayPacket16::SetActiveCount(int count) {
+  DRNSIM_DEMAND(count >= 0 && count <= kLanes);
+  for (int i = 0; i < count; ++i) {
+    time[i] = 0;
+    mask[i] = kAllMask;
+    id[i] = static_cast<unsigned>(i);
+    flags[i] = 0;
+    active[i] = -1;
+  }
+  for (int i = count; i < kLanes; ++i) FillInactiveLane(*this, i);
+}
+
+void RayScene::ClosestHits(RayPacket16& p, Coherence coherence) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   if (coherence == Coherence::kCoherent) context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) int valid[16];
-  alignas(64) RTCRayHit16 packet;
-  alignas(64) float scale[16];
+  for (int i = 0; i < 16; ++i) {
+    p.embree_geom_id[i] = RTC_INVALID_GEOMETRY_ID;
+    p.embree_inst_id[i] = RTC_INVALID_GEOMETRY_ID;
+    // Embree writes primID and Ng only on a hit; zeros keep the reads below initialised.
+    p.embree_prim_id[i] = 0;
+    p.embree_ng_x[i] = p.embree_ng_y[i] = p.embree_ng_z[i] = 0;
+  }
+  // The layout is RTCRayHit16's (static_asserts above); Embree is a separately compiled C
+  // library, so it sees the bytes, not the C++ type.
+  rtcIntersect16(p.active, impl_->scene.get(), &context, reinterpret_cast<RTCRayHit16*>(&p));
+  // Each lane's values are MakeHit's, member by member (the bit-identical contract): the
+  // same IEEE operations in the same order, four lanes per SSE instruction (std::sqrt keeps
+  // GCC from vectorising the scalar loop: errno).
   const scene::MaterialId* materials = impl_->triangle_material.data();
+#if defined(__SSE2__)
+  const __m128 one = _mm_set1_ps(1.0f), zero = _mm_setzero_ps();
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  const __m128i invalid = _mm_set1_epi32(static_cast<int>(RTC_INVALID_GEOMETRY_ID));
+  const __m128i no_hit = _mm_set1_epi32(static_cast<int>(kNoHit));
+  for (int i = 0; i < 16; i += 4) {
+    const __m128 nx = _mm_load_ps(p.embree_ng_x + i), ny = _mm_load_ps(p.embree_ng_y + i),
+                 nz = _mm_load_ps(p.embree_ng_z + i);
+    const __m128 dx = _mm_load_ps(p.dir_x + i), dy = _mm_load_ps(p.dir_y + i),
+                 dz = _mm_load_ps(p.dir_z + i);
+    // NormalScale: (nx² + ny²) + nz², 1/√·, negated when (nx dx + ny dy) + nz dz > 0.
+    const __m128 n2 =
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, nx), _mm_mul_ps(ny, ny)), _mm_mul_ps(nz, nz));
+    const __m128 inv = _mm_div_ps(one, _mm_sqrt_ps(n2));
+    const __m128 nd =
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, dx), _mm_mul_ps(ny, dy)), _mm_mul_ps(nz, dz));
+    const __m128 scale = _mm_xor_ps(inv, _mm_and_ps(_mm_cmpgt_ps(nd, zero), sign));
+    const __m128i geom = _mm_load_si128(reinterpret_cast<const __m128i*>(p.embree_geom_id + i));
+    const __m128i miss_i = _mm_cmpeq_epi32(geom, invalid);
+    const __m128 miss = _mm_castsi128_ps(miss_i);
+    _mm_store_ps(p.distance_m + i,
+                 _mm_or_ps(_mm_andnot_ps(miss, _mm_load_ps(p.t_far + i)), _mm_and_ps(miss, inf)));
+    _mm_store_ps(p.normal_x + i, _mm_andnot_ps(miss, _mm_mul_ps(nx, scale)));
+    _mm_store_ps(p.normal_y + i, _mm_andnot_ps(miss, _mm_mul_ps(ny, scale)));
+    _mm_store_ps(p.normal_z + i, _mm_andnot_ps(miss, _mm_mul_ps(nz, scale)));
+    const __m128i prim = _mm_load_si128(reinterpret_cast<const __m128i*>(p.embree_prim_id + i));
+    _mm_store_si128(reinterpret_cast<__m128i*>(p.triangle + i),
+                    _mm_or_si128(_mm_andnot_si128(miss_i, prim), _mm_and_si128(miss_i, no_hit)));
+  }
+#else
+  for (int i = 0; i < 16; ++i) {
+    const float scale = NormalScale(p.embree_ng_x[i], p.embree_ng_y[i], p.embree_ng_z[i],
+                                    p.dir_x[i], p.dir_y[i], p.dir_z[i]);
+    const bool hit = p.embree_geom_id[i] != RTC_INVALID_GEOMETRY_ID;
+    p.distance_m[i] = hit ? p.t_far[i] : std::numeric_limits<float>::infinity();
+    p.normal_x[i] = hit ? p.embree_ng_x[i] * scale : 0.0f;
+    p.normal_y[i] = hit ? p.embree_ng_y[i] * scale : 0.0f;
+    p.normal_z[i] = hit ? p.embree_ng_z[i] * scale : 0.0f;
+    p.triangle[i] = hit ? p.embree_prim_id[i] : kNoHit;
+  }
+#endif
+  for (int i = 0; i < 16; ++i) {
+    const bool hit = p.triangle[i] != kNoHit;
+    const scene::MaterialId material = materials[hit ? p.triangle[i] : 0];
+    p.material[i] = hit ? material : scene::MaterialId{0};
+  }
+}
+
+void RayScene::ClosestHits(std::span<const Ray> rays, std::span<Hit> hits,
+                           Coherence coherence) const {
+  DRNSIM_DEMAND(rays.size() == hits.size());
+  alignas(64) RayPacket16 packet;
   const size_t n = rays.size();
   for (size_t base = 0; base < n; base += 16) {
     const int count = static_cast<int>(std::min<size_t>(16, n - base));
+    for (int i = 0; i < count; ++i) FillLane(rays[base + i], packet, i);
+    for (int i = count; i < 16; ++i) FillInactiveLane(packet, i);
+    ClosestHits(packet, coherence);
     for (int i = 0; i < count; ++i) {
-      FillLane(rays[base + i], packet.ray, i);
-      valid[i] = -1;
+      Hit& h = hits[base + i];
+      h.distance_m = packet.distance_m[i];
+      h.normal = Eigen::Vector3f(packet.normal_x[i], packet.normal_y[i], packet.normal_z[i]);
+      h.triangle = packet.triangle[i];
+      h.material = packet.material[i];
     }
-    for (int i = count; i < 16; ++i) {
-      FillInactiveLane(packet.ray, i);
-      valid[i] = 0;
-    }
-    for (int i = 0; i < 16; ++i) {
-      packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-      packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-      // Embree writes primID and Ng only on a hit; zeros keep the reads below initialised.
-      packet.hit.primID[i] = 0;
-      packet.hit.Ng_x[i] = packet.hit.Ng_y[i] = packet.hit.Ng_z[i] = 0;
-    }
-    rtcIntersect16(valid, impl_->scene.get(), &context, &packet);
-    // All 16 lanes, a fixed trip count over SoA arrays: the compiler vectorises this loop.
-    for (int i = 0; i < 16; ++i)
-      scale[i] = NormalScale(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i],
-                             packet.ray.dir_x[i], packet.ray.dir_y[i], packet.ray.dir_z[i]);
-    for (int i = 0; i < count; ++i)
-      hits[base + i] =
-          MakeHit(materials, packet.hit.geomID[i], packet.hit.primID[i], packet.ray.tfar[i],
-                  packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i], scale[i]);
   }
 }
 

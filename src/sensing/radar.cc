@@ -6,6 +6,10 @@
 #include <cmath>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "drnsim/core/error.h"
 #include "drnsim/grid/grid_model.h"
 #include "drnsim/sensing/radar_noise.h"
@@ -17,6 +21,140 @@ constexpr double kDeg = M_PI / 180.0;
 // Four floats in one SIMD register (GCC/Clang vector extension).
 typedef float Float4 __attribute__((vector_size(16)));
 constexpr double kFourPiCubed = 64.0 * M_PI * M_PI * M_PI;
+constexpr int kLanes = geometry::RayPacket16::kLanes;
+
+// World direction of a body-frame fan direction d at heading (cos h, sin h), in float: the
+// rotation about z of radar_array.h's frames. Scan and FanRays both go through it, so they
+// trace the same rays.
+[[gnu::always_inline]] inline void RotateToWorld(float ch, float sh, float dx, float dy, float& wx,
+                                                 float& wy) {
+  wx = ch * dx - sh * dy;
+  wy = sh * dx + ch * dy;
+}
+
+inline Float4 LoadFloat4(const float* p) {
+  Float4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void StoreFloat4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
+
+// Deposits the lanes `lanes` (a bit mask) of one traced packet: lane i adds w[i] · gains row i
+// to the accumulator row of bin[i] (spec §4, see RadarModel::Scan). Lanes are taken one bin at
+// a time: the row of a bin is loaded into registers once, every lane of the packet with that
+// bin is added to it in lane order, and it is stored once. Each accumulator entry thus sees
+// exactly the additions of a ray-by-ray loop, in the same (ray) order, so the float sums are
+// bit for bit those of the unfused tracer; only the loads and stores between them are gone.
+// kBlocks = gain_stride / 4 blocks of 4 floats, held in registers.
+template <int kBlocks>
+void DepositPacket(uint32_t lanes, const int* bin, const float* w, const float* gains, float* acc) {
+  constexpr int kStride = 4 * kBlocks;
+  while (lanes != 0) {
+    const int b = bin[__builtin_ctz(lanes)];
+    uint32_t same = 0;
+    for (int i = 0; i < kLanes; ++i) same |= static_cast<uint32_t>(bin[i] == b) << i;
+    same &= lanes;
+    lanes &= ~same;
+    float* a = acc + static_cast<size_t>(b) * kStride;
+    Float4 sum[kBlocks];
+    for (int j = 0; j < kBlocks; ++j) sum[j] = LoadFloat4(a + 4 * j);
+    for (uint32_t m = same; m != 0; m &= m - 1) {
+      const int i = __builtin_ctz(m);
+      const Float4 wv = {w[i], w[i], w[i], w[i]};
+      const float* g = gains + static_cast<size_t>(i) * kStride;
+      for (int j = 0; j < kBlocks; ++j) sum[j] += wv * LoadFloat4(g + 4 * j);
+    }
+    for (int j = 0; j < kBlocks; ++j) StoreFloat4(a + 4 * j, sum[j]);
+  }
+}
+
+// DepositPacket for any stride (a multiple of 4): one block at a time, all the bin's lanes
+// into that block's register, then the next block. The same additions in the same order.
+void DepositPacketAnyStride(uint32_t lanes, const int* bin, const float* w, const float* gains,
+                            int stride, float* acc) {
+  while (lanes != 0) {
+    const int b = bin[__builtin_ctz(lanes)];
+    uint32_t same = 0;
+    for (int i = 0; i < kLanes; ++i) same |= static_cast<uint32_t>(bin[i] == b) << i;
+    same &= lanes;
+    lanes &= ~same;
+    float* a = acc + static_cast<size_t>(b) * stride;
+    for (int j = 0; j < stride; j += 4) {
+      Float4 sum = LoadFloat4(a + j);
+      for (uint32_t m = same; m != 0; m &= m - 1) {
+        const int i = __builtin_ctz(m);
+        const Float4 wv = {w[i], w[i], w[i], w[i]};
+        sum += wv * LoadFloat4(gains + static_cast<size_t>(i) * stride + j);
+      }
+      StoreFloat4(a + j, sum);
+    }
+  }
+}
+
+// The bin (RangeBinner, −1: no deposit) and the weight ρ cosθ / R² (spec §4: the ray's RCS
+// 4ρ cosθ R² dΩ over the radar equation's R⁴; cos θ = max(0, −n·u) in float with Eigen's
+// order n_x u_x + (n_y u_y + n_z u_z), the rest in double, rounded to float) of every lane of
+// a traced packet, and the mask of the lanes that deposit (bin ≥ 0, weight ≠ 0). Masked lanes
+// read as misses. Branch-free: hit or miss, in range or not, are unpredictable at the edges of
+// objects. The SSE2 path does the scalar path's IEEE operations, in the same order, 4 floats
+// or 2 doubles at a time.
+uint32_t PacketWeights(const geometry::RayPacket16& pk, const RangeBinner& range_bin,
+                       const double* rho, size_t n_materials, int* bin, float* w) {
+  alignas(16) double rho_lane[kLanes];
+  bool bad_material = false;
+  for (int i = 0; i < kLanes; ++i) {
+    bin[i] = range_bin(pk.distance_m[i]);  // +∞ for a miss: bin −1
+    const scene::MaterialId m = pk.material[i];
+    const bool known = m < n_materials;
+    bad_material |= bin[i] >= 0 && !known;
+    rho_lane[i] = known ? rho[m] : 0.0;
+  }
+  DRNSIM_DEMAND(!bad_material);
+  uint32_t lanes = 0;
+#if defined(__SSE2__)
+  const __m128 zero = _mm_setzero_ps(), sign = _mm_set1_ps(-0.0f);
+  for (int i = 0; i < kLanes; i += 4) {
+    const __m128 dot =
+        _mm_add_ps(_mm_mul_ps(_mm_load_ps(pk.normal_x + i), _mm_load_ps(pk.dir_x + i)),
+                   _mm_add_ps(_mm_mul_ps(_mm_load_ps(pk.normal_y + i), _mm_load_ps(pk.dir_y + i)),
+                              _mm_mul_ps(_mm_load_ps(pk.normal_z + i), _mm_load_ps(pk.dir_z + i))));
+    // std::max(0, c) = (0 < c) ? c : 0 = maxps(c, 0) (also for −0 and NaN: +0).
+    const __m128 cos4 = _mm_max_ps(_mm_xor_ps(dot, sign), zero);
+    const __m128 range4 = _mm_load_ps(pk.distance_m + i);
+    __m128 w4 = zero;
+    for (int h = 0; h < 2; ++h) {  // two doubles at a time
+      const __m128 c2 = h == 0 ? cos4 : _mm_movehl_ps(cos4, cos4);
+      const __m128 r2 = h == 0 ? range4 : _mm_movehl_ps(range4, range4);
+      const __m128d cos_d = _mm_cvtps_pd(c2), range_d = _mm_cvtps_pd(r2);
+      const __m128d w_d = _mm_div_pd(_mm_mul_pd(_mm_load_pd(rho_lane + i + 2 * h), cos_d),
+                                     _mm_mul_pd(range_d, range_d));
+      const __m128 w2 = _mm_cvtpd_ps(w_d);  // round to nearest, as static_cast<float>
+      w4 = h == 0 ? w2 : _mm_movelh_ps(w4, w2);
+    }
+    _mm_store_ps(w + i, w4);
+    const int nonzero = _mm_movemask_ps(_mm_cmpneq_ps(w4, zero));
+    const int negative_bin = _mm_movemask_ps(
+        _mm_castsi128_ps(_mm_load_si128(reinterpret_cast<const __m128i*>(bin + i))));
+    lanes |= static_cast<uint32_t>(nonzero & ~negative_bin) << i;
+  }
+#else
+  for (int i = 0; i < kLanes; ++i) {
+    const double range = pk.distance_m[i];
+    const double cos_inc =
+        std::max(0.0f, -Eigen::Vector3f(pk.normal_x[i], pk.normal_y[i], pk.normal_z[i])
+                            .dot(Eigen::Vector3f(pk.dir_x[i], pk.dir_y[i], pk.dir_z[i])));
+    w[i] = static_cast<float>(rho_lane[i] * cos_inc / (range * range));
+    lanes |= static_cast<uint32_t>(bin[i] >= 0 && w[i] != 0.0f) << i;
+  }
+#endif
+  return lanes;
+}
+
+using DepositFn = void (*)(uint32_t, const int*, const float*, const float*, float*);
+// Register-held rows up to 8 blocks (32 beams; the paper's 25 beams are 7 blocks).
+constexpr DepositFn kDepositByBlocks[] = {nullptr,           &DepositPacket<1>, &DepositPacket<2>,
+                                          &DepositPacket<3>, &DepositPacket<4>, &DepositPacket<5>,
+                                          &DepositPacket<6>, &DepositPacket<7>, &DepositPacket<8>};
 
 void Require(bool ok, const char* key, double value, const char* expected) {
   if (!ok) ThrowInputError("", 0, std::string("radar.") + key, fmt::format("{}", value), expected);
@@ -80,12 +218,41 @@ RadarModel::RadarModel(std::shared_ptr<const RadarFan> fan, const geometry::RayS
   const double lambda = WavelengthM(params());
   echo_constant_ = params().pulses * EnergyBinS(params()) * 1e-3 *
                    DbToLinear(params().tx_power_dbm) * lambda * lambda / kFourPiCubed;
+  const auto dirs = fan_->directions();
+  const size_t n_packets = (dirs.size() + kLanes - 1) / kLanes;
+  packet_dirs_.assign(n_packets * 3 * kLanes, 0.0f);
+  for (size_t k = 0; k < dirs.size(); ++k) {
+    float* d = packet_dirs_.data() + k / kLanes * 3 * kLanes + k % kLanes;
+    d[0] = dirs[k].x();
+    d[kLanes] = dirs[k].y();
+    d[2 * kLanes] = dirs[k].z();
+  }
 }
 
 RadarModel RadarModel::ForGrid(const grid::GridModel& model, std::shared_ptr<const RadarFan> fan) {
   if (!fan) fan = std::make_shared<const RadarFan>(model.spec().radar);
   return RadarModel(std::move(fan), model.rays(),
                     ReflectivityByMaterial(model.spec(), model.soup()), model.spec().scatterers);
+}
+
+void RadarModel::FanRays(const Eigen::Vector3d& position_m, double heading_deg,
+                         std::span<geometry::Ray> out) const {
+  DRNSIM_DEMAND(out.size() == static_cast<size_t>(fan_->num_rays()));
+  const double h = heading_deg * kDeg;
+  const float ch = static_cast<float>(std::cos(h)), sh = static_cast<float>(std::sin(h));
+  const Eigen::Vector3f origin = position_m.cast<float>();
+  const float t_far = static_cast<float>(MaxRangeM(params()));
+  const Eigen::Vector3f* dirs = fan_->directions().data();
+  for (size_t k = 0; k < out.size(); ++k) {
+    geometry::Ray& r = out[k];
+    const Eigen::Vector3f& d = dirs[k];
+    float wx, wy;
+    RotateToWorld(ch, sh, d.x(), d.y(), wx, wy);
+    r.origin = origin;
+    r.direction = Eigen::Vector3f(wx, wy, d.z());
+    r.t_near_m = 0.0f;
+    r.t_far_m = t_far;
+  }
 }
 
 void RadarModel::Scan(const Eigen::Vector3d& position_m, double heading_deg, RadarScratch& s,
@@ -97,27 +264,30 @@ void RadarModel::Scan(const Eigen::Vector3d& position_m, double heading_deg, Rad
   const int n_beams = p.num_beams;
   const int n_bins = num_bins_;
   const int stride = fan.gain_stride();
-  const size_t nr = static_cast<size_t>(n_rays);
-  if (s.rays.size() != nr) s.rays.resize(nr);
-  if (s.hits.size() != nr) s.hits.resize(nr);
   const size_t acc_size = static_cast<size_t>(n_bins) * stride;
   if (s.accumulator.size() != acc_size) s.accumulator.resize(acc_size);
+  if (s.packet.size() != 1) s.packet.resize(1);
 
+  // The fan is traced packet by packet: 16 consecutive rays of the fan (its 4 × 4 tiles,
+  // radar_array.h) are built in place in Embree's packet layout, traced, and deposited at
+  // once, so no ray or hit array is written and the gain table is read in its own order. The
+  // packets, their lanes and every arithmetic operation are those of tracing the array
+  // FanRays with RayScene::ClosestHits(kCoherent) and depositing ray by ray: the matrix is
+  // bit for bit the same (tests/sensing/radar_packet_test.cc).
+  //
   // Fan in world coordinates: body x = heading, y = left, z = up (radar_array.h).
   const double h = heading_deg * kDeg;
   const float ch = static_cast<float>(std::cos(h)), sh = static_cast<float>(std::sin(h));
   const Eigen::Vector3f origin = position_m.cast<float>();
   const float t_far = static_cast<float>(MaxRangeM(p));
-  const Eigen::Vector3f* dirs = fan.directions().data();
-  for (size_t k = 0; k < nr; ++k) {
-    geometry::Ray& r = s.rays[k];
-    const Eigen::Vector3f& d = dirs[k];
-    r.origin = origin;
-    r.direction = Eigen::Vector3f(ch * d.x() - sh * d.y(), sh * d.x() + ch * d.y(), d.z());
-    r.t_near_m = 0.0f;
-    r.t_far_m = t_far;
+  geometry::RayPacket16& pk = s.packet[0];
+  pk.SetActiveCount(kLanes);
+  for (int i = 0; i < kLanes; ++i) {
+    pk.org_x[i] = origin.x();
+    pk.org_y[i] = origin.y();
+    pk.org_z[i] = origin.z();
+    pk.t_near[i] = 0.0f;
   }
-  scene_->ClosestHits(s.rays, s.hits, geometry::RayScene::Coherence::kCoherent);  // 4×4 tiles
 
   // Deposit: a bin-major accumulator, so that the (padded) beams of a ray are contiguous and
   // the inner loop is a 4-wide SIMD multiply–add. Accumulated in float, in units of
@@ -128,29 +298,38 @@ void RadarModel::Scan(const Eigen::Vector3d& position_m, double heading_deg, Rad
   const double* rho = reflectivity_.data();
   const size_t n_materials = reflectivity_.size();
   const RangeBinner range_bin(p);
-  for (size_t k = 0; k < nr; ++k) {
-    const geometry::Hit& hit = s.hits[k];
-    if (!hit.hit()) continue;
-    const double range = hit.distance_m;
-    const int bin = range_bin(range);
-    if (bin < 0) continue;
-    DRNSIM_DEMAND(hit.material < n_materials);
-    const double cos_inc = std::max(0.0f, -hit.normal.dot(s.rays[k].direction));
-    // ρ cosθ / R² of the ray's RCS 4ρ cosθ R² dΩ over the radar equation's R⁴ (spec §4).
-    const float w = static_cast<float>(rho[hit.material] * cos_inc / (range * range));
-    if (w == 0.0f) continue;
-    const float* g = fan.gains(static_cast<int>(k));
-    float* a = acc + static_cast<size_t>(bin) * stride;
-    // Blocks of 4 floats (gain_stride is a multiple of 4) as a GCC/Clang vector type: one SSE
-    // (or NEON) multiply–add per block; the compiler does not vectorise this loop at -O2.
-    const Float4 wv = {w, w, w, w};
-    for (int b = 0; b < stride; b += 4) {
-      Float4 av, gv;
-      std::memcpy(&av, a + b, sizeof av);
-      std::memcpy(&gv, g + b, sizeof gv);
-      av += wv * gv;
-      std::memcpy(a + b, &av, sizeof av);
+  const DepositFn deposit = stride / 4 < static_cast<int>(std::size(kDepositByBlocks))
+                                ? kDepositByBlocks[stride / 4]
+                                : nullptr;
+  alignas(64) int lane_bin[kLanes];
+  alignas(64) float w[kLanes];
+  for (int base = 0; base < n_rays; base += kLanes) {
+    const int count = std::min(kLanes, n_rays - base);
+    const float* d = packet_dirs_.data() + static_cast<size_t>(base) * 3;
+    for (int i = 0; i < kLanes; ++i) {
+      RotateToWorld(ch, sh, d[i], d[kLanes + i], pk.dir_x[i], pk.dir_y[i]);
+      pk.dir_z[i] = d[2 * kLanes + i];
+      pk.t_far[i] = t_far;
     }
+    if (count < kLanes) pk.SetActiveCount(count);  // the last packet only
+    // The gain rows of the next packet (16 × gain_stride floats, 1.75 KB for 25 beams) are
+    // fetched while Embree traces this one: the table (≈ 4.9 MB) lives in L3, and without
+    // the prefetch the deposit waits for it (it was bound by the table's bandwidth).
+    if (base + kLanes < n_rays) {
+      const char* next = reinterpret_cast<const char*>(fan.gains(base + kLanes));
+      const int next_bytes =
+          std::min(kLanes, n_rays - base - kLanes) * stride * static_cast<int>(sizeof(float));
+      for (int off = 0; off < next_bytes; off += 64) __builtin_prefetch(next + off);
+    }
+    scene_->ClosestHits(pk, geometry::RayScene::Coherence::kCoherent);  // 4×4 tiles
+
+    const uint32_t lanes = PacketWeights(pk, range_bin, rho, n_materials, lane_bin, w);
+    if (lanes == 0) continue;
+    const float* g = fan.gains(base);
+    if (deposit != nullptr)
+      deposit(lanes, lane_bin, w, g, acc);
+    else
+      DepositPacketAnyStride(lanes, lane_bin, w, g, stride, acc);
   }
   const double unit_j = 4.0 * echo_constant_;
   for (int b = 0; b < n_beams; ++b)

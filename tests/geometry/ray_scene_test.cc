@@ -355,6 +355,52 @@ INSTANTIATE_TEST_SUITE_P(Sizes, RaySceneBatchTest,
                          ::testing::Values(size_t{0}, size_t{1}, size_t{15}, size_t{16}, size_t{17},
                                            size_t{33}, size_t{1000}));
 
+// A RayPacket16 filled lane by lane (some lanes masked, the packet reused so that stale outputs
+// of the previous trace are there) reports for each active lane exactly the single-ray Hit, and
+// a miss for each masked lane.
+TEST(RaySceneTest, PacketInPlaceEqualsSingle) {
+  auto soup = ClutteredSoup();
+  const RayScene rs(soup);
+  const auto rays = MixedRays(16 * 40, 41);
+  alignas(64) RayPacket16 p;
+  p.SetActiveCount(16);
+  std::mt19937 rng(5);
+  int num_hit = 0;
+  for (size_t base = 0; base < rays.size(); base += 16) {
+    const uint32_t active = base == 0 ? 0xFFFFu : static_cast<uint32_t>(rng()) & 0xFFFFu;
+    for (int i = 0; i < 16; ++i) {
+      const Ray& r = rays[base + i];
+      const bool on = (active >> i) & 1;
+      p.org_x[i] = r.origin.x();
+      p.org_y[i] = r.origin.y();
+      p.org_z[i] = r.origin.z();
+      p.t_near[i] = r.t_near_m;
+      p.dir_x[i] = on ? r.direction.x() : 1.0f;
+      p.dir_y[i] = on ? r.direction.y() : 0.0f;
+      p.dir_z[i] = on ? r.direction.z() : 0.0f;
+      p.t_far[i] = r.t_far_m;
+      p.active[i] = on ? -1 : 0;
+    }
+    rs.ClosestHits(
+        p, base % 32 == 0 ? RayScene::Coherence::kCoherent : RayScene::Coherence::kIncoherent);
+    for (int i = 0; i < 16; ++i) {
+      const size_t k = base + i;
+      Hit h;
+      h.distance_m = p.distance_m[i];
+      h.normal = Vector3f(p.normal_x[i], p.normal_y[i], p.normal_z[i]);
+      h.triangle = p.triangle[i];
+      h.material = p.material[i];
+      if ((active >> i) & 1) {
+        ExpectSameHit(h, rs.ClosestHit(rays[k]), k);
+        num_hit += h.hit();
+      } else {
+        EXPECT_FALSE(h.hit()) << "masked lane " << i << " of packet " << base / 16;
+      }
+    }
+  }
+  EXPECT_GT(num_hit, 50);
+}
+
 TEST(RaySceneTest, BatchedCallsFromTwoThreadsAgree) {
   auto soup = ClutteredSoup();
   const RayScene rs(soup);

@@ -42,6 +42,45 @@ struct Hit {
   bool hit() const { return triangle != kNoHit; }
 };
 
+/// Sixteen rays traced together, in structure-of-arrays form, for callers that generate their
+/// rays packet by packet (the radar fan, spec §4): RayScene::ClosestHits(RayPacket16&) traces
+/// it in place, with no Ray/Hit arrays and no copy. The first members are laid out exactly as
+/// Embree's RTCRayHit16 (checked by static_asserts in ray_scene.cc), so the packet is handed to
+/// rtcIntersect16 as it is; the resolved hits follow.
+///
+/// Inputs, per lane i: `active[i]` (−1 = trace, 0 = masked off), and for an active lane a ray
+/// as Ray's fields (origin, unit direction, t_near < t ≤ t_far). `time`, `mask`, `id` and
+/// `flags` must be 0, ~0u, any, 0 on active lanes (SetActiveCount sets them). Masked lanes
+/// must still hold finite values (SetActiveCount writes them).
+/// Outputs, for an active lane: the lane's Hit, split into `distance_m`, `normal_*`,
+/// `triangle` and `material` with exactly ClosestHit's values. `t_far` and the `embree_*`
+/// members are overwritten by the trace; a masked lane reads as a miss.
+struct alignas(64) RayPacket16 {
+  static constexpr int kLanes = 16;
+  // ---- RTCRay16 ----
+  float org_x[kLanes], org_y[kLanes], org_z[kLanes], t_near[kLanes];
+  float dir_x[kLanes], dir_y[kLanes], dir_z[kLanes], time[kLanes];
+  float t_far[kLanes];
+  uint32_t mask[kLanes], id[kLanes], flags[kLanes];
+  // ---- RTCHit16 (written by Embree) ----
+  float embree_ng_x[kLanes], embree_ng_y[kLanes], embree_ng_z[kLanes];
+  float embree_u[kLanes], embree_v[kLanes];
+  uint32_t embree_prim_id[kLanes], embree_geom_id[kLanes], embree_inst_id[kLanes];
+  // ---- beyond Embree's struct ----
+  int32_t active[kLanes];
+  float distance_m[kLanes];                                    ///< Hit::distance_m
+  float normal_x[kLanes], normal_y[kLanes], normal_z[kLanes];  ///< Hit::normal
+  uint32_t triangle[kLanes];                                   ///< Hit::triangle (kNoHit: miss)
+  scene::MaterialId material[kLanes];                          ///< Hit::material
+
+  /// Every lane masked off, with finite placeholder rays.
+  void Init() { SetActiveCount(0); }
+  /// Lanes [0, count) active with the fixed members of a ray (time 0, mask ~0u, id = lane,
+  /// flags 0; the caller sets origin, direction and t range), the rest masked off with
+  /// placeholder rays.
+  void SetActiveCount(int count);
+};
+
 /// Embree's BVH build quality. kMedium (Embree's default, binned SAH) builds in a few ms for a
 /// building-sized soup; kHigh adds spatial splits for faster rays at several times the build
 /// cost; kLow is the quick Morton builder (docs/performance.md, "Geometry (Embree)").
@@ -84,6 +123,9 @@ class RayScene {
   /// whatever the coherence hint.
   void ClosestHits(std::span<const Ray> rays, std::span<Hit> hits,
                    Coherence coherence = Coherence::kIncoherent) const;
+  /// ClosestHits of one packet, traced in place (see RayPacket16): the same Embree call on the
+  /// same lanes as ClosestHits(span) for 16 consecutive rays, hence the same hits.
+  void ClosestHits(RayPacket16& packet, Coherence coherence = Coherence::kIncoherent) const;
   /// Occluded for every ray (rtcOccluded16): occluded[i] = 1 or 0. Sizes must agree.
   void Occlusions(std::span<const Ray> rays, std::span<uint8_t> occluded) const;
 

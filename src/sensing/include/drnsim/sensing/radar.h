@@ -66,8 +66,9 @@ inline double DiffuseRayRcsM2(double reflectivity, double cos_incidence, double 
 /// Per-thread working memory of a traced scan, sized on first use and reused: a scan
 /// allocates nothing once its scratch has been used for the same fan.
 struct RadarScratch {
-  std::vector<geometry::Ray> rays;
-  std::vector<geometry::Hit> hits;
+  /// The one packet the fan is traced through, 16 rays at a time (one element once used; a
+  /// vector, not a member, so that the 64-byte alignment is the allocator's business).
+  std::vector<geometry::RayPacket16> packet;
   /// bins × gain_stride, bin-major, in units of 4·N_p T_ED P_t λ²/(4π)³ (see Scan).
   std::vector<float> accumulator;
 };
@@ -110,6 +111,11 @@ class RadarModel {
   /// (RayScene::Occluded on the segment) adds PointEchoEnergyJ at its exact direction.
   void Scan(const Eigen::Vector3d& position_m, double heading_deg, RadarScratch& scratch,
             std::span<double> energy_j) const;
+  /// The fan's rays in world coordinates at this pose, exactly as Scan traces them (ray k of
+  /// the fan in out[k]; out.size() must be fan().num_rays()). For benchmarks and tests: Scan
+  /// itself builds them packet by packet and never materialises the array.
+  void FanRays(const Eigen::Vector3d& position_m, double heading_deg,
+               std::span<geometry::Ray> out) const;
   /// Scan into `out` (resized if needed).
   void Scan(const Eigen::Vector3d& position_m, double heading_deg, RadarScratch& scratch,
             RangeAngleMatrix& out) const;
@@ -123,6 +129,9 @@ class RadarModel {
   std::vector<scene::PointScatterer> scatterers_;
   int num_bins_ = 0;
   double echo_constant_ = 0;  ///< N_p T_ED P_t λ² / (4π)³ (J·m²)
+  /// Body-frame fan directions packet by packet, x[16] y[16] z[16] per packet of 16
+  /// consecutive rays (the last packet zero padded): one contiguous 192-byte read per packet.
+  std::vector<float> packet_dirs_;
 };
 
 /// The scan vector (spec §4, App. A): for each beam b with peak bin energy
