@@ -95,9 +95,10 @@ void DepositPacketAnyStride(uint32_t lanes, const int* bin, const float* w, cons
 // 4ρ cosθ R² dΩ over the radar equation's R⁴; cos θ = max(0, −n·u) in float with Eigen's
 // order n_x u_x + (n_y u_y + n_z u_z), the rest in double, rounded to float) of every lane of
 // a traced packet, and the mask of the lanes that deposit (bin ≥ 0, weight ≠ 0). Masked lanes
-// read as misses. Branch-free: hit or miss, in range or not, are unpredictable at the edges of
-// objects. The SSE2 path does the scalar path's IEEE operations, in the same order, 4 floats
-// or 2 doubles at a time.
+// read as misses. The weights are computed for every lane, with no branch on hit or miss; the
+// bins keep RangeBinner's branches (a branch-free version measured slower: they predict
+// well). The SSE2 path does the scalar path's IEEE operations, in the same order, 4 floats or
+// 2 doubles at a time.
 uint32_t PacketWeights(const geometry::RayPacket16& pk, const RangeBinner& range_bin,
                        const double* rho, size_t n_materials, int* bin, float* w) {
   alignas(16) double rho_lane[kLanes];
@@ -313,8 +314,8 @@ void RadarModel::Scan(const Eigen::Vector3d& position_m, double heading_deg, Rad
     }
     if (count < kLanes) pk.SetActiveCount(count);  // the last packet only
     // The gain rows of the next packet (16 × gain_stride floats, 1.75 KB for 25 beams) are
-    // fetched while Embree traces this one: the table (≈ 4.9 MB) lives in L3, and without
-    // the prefetch the deposit waits for it (it was bound by the table's bandwidth).
+    // fetched while Embree traces this one: the table (≈ 4.9 MB) does not stay in L2 between
+    // scans, and without the prefetch the deposit stalls on its loads (perf).
     if (base + kLanes < n_rays) {
       const char* next = reinterpret_cast<const char*>(fan.gains(base + kLanes));
       const int next_bytes =
