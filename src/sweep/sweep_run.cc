@@ -414,11 +414,18 @@ void WriteSweepFiles(const SweepSpec& spec, const SweepOptions& o,
                      const std::vector<PointResult>& points) {
   const fs::path out(o.out_dir);
   std::string csv = "point";
-  for (const auto& k : spec.AxisKeys()) csv += "," + CsvField(k);
+  // Appended piecewise: `"," + string` trips GCC 12's -Wrestrict false positive at -O3.
+  for (const auto& k : spec.AxisKeys()) {
+    csv += ',';
+    csv += CsvField(k);
+  }
   csv += ",dir,mc_runs,sr_final,sr_final_lo,sr_final_hi,sr_per_episode_final,mean_khat\n";
   for (const auto& p : points) {
     csv += p.id;
-    for (const auto& [k, v] : p.params) csv += "," + CsvField(v);
+    for (const auto& [k, v] : p.params) {
+      csv += ',';
+      csv += CsvField(v);
+    }
     csv +=
         fmt::format(",{},{},{:.6f},{:.6f},{:.6f},{:.6f},{}\n", p.dir, p.mc_runs, p.sr_final,
                     p.sr_final_lo, p.sr_final_hi, p.sr_per_episode_final,
