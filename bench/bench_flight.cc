@@ -25,11 +25,14 @@
 #include <string>
 #include <vector>
 
+#include "bench_timing.h"
 #include "drnsim/grid/navigation_grid.h"
 #include "drnsim/physics/flight.h"
 #include "drnsim/scene/scene_file.h"
 
 namespace {
+
+using drnsim::bench::ThreadCpuSeconds;
 
 using drnsim::grid::CellId;
 using drnsim::grid::NavigationGrid;
@@ -119,12 +122,6 @@ const Fixture* Willowgarage() {
 }
 
 // This thread's CPU time (s): on the shared host wall time also charges other processes' work.
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 // Per wall second (the benchmarks use real time): steps_per_s, x_realtime. Per CPU second of
 // this thread, measured over the whole loop: x_realtime_cpu.
 void SetRates(benchmark::State& state, int64_t steps, double rate_hz, double cpu_s) {

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_timing.h"
 #include "drnsim/geometry/ray_scene.h"
 #include "drnsim/scene/scene_file.h"
 
@@ -264,12 +265,6 @@ void BareBatch(benchmark::State& state, const Fixture* f) {
 
 // This thread's CPU time (s): the host is shared and preempts us, and wall time then charges
 // other processes' work to whichever loop was running.
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 // API and bare loops alternated inside one benchmark, timed separately in CPU time: the host's
 // speed drifts by tens of percent between runs, and interleaving cancels the drift out of the
 // ratio. Reports both throughputs and api_over_bare (≥ 0.9 is the acceptance, batched path).
@@ -280,10 +275,7 @@ void PairedApiVsBare(benchmark::State& state, const Fixture* f) {
   std::vector<Hit> hits(f->rays.size());
   std::vector<float> t(f->rays.size());
   std::vector<uint8_t> occ(f->rays.size());
-  double api_s = 0, bare_s = 0;
-  int64_t round = 0;
   auto run_api = [&] {
-    const double t0 = ThreadCpuSeconds();
     if constexpr (kQuery == Query::kSingle) {
       for (size_t k = 0; k < f->rays.size(); ++k) hits[k] = f->api->ClosestHit(f->rays[k]);
     } else if constexpr (kQuery == Query::kBatch16) {
@@ -294,10 +286,8 @@ void PairedApiVsBare(benchmark::State& state, const Fixture* f) {
     benchmark::DoNotOptimize(hits.data());
     benchmark::DoNotOptimize(occ.data());
     benchmark::ClobberMemory();
-    api_s += ThreadCpuSeconds() - t0;
   };
   auto run_bare = [&] {
-    const double t0 = ThreadCpuSeconds();
     if constexpr (kQuery == Query::kSingle) {
       f->bare->Intersect1(f->rays, t);
     } else if constexpr (kQuery == Query::kBatch16) {
@@ -308,17 +298,8 @@ void PairedApiVsBare(benchmark::State& state, const Fixture* f) {
     benchmark::DoNotOptimize(t.data());
     benchmark::DoNotOptimize(occ.data());
     benchmark::ClobberMemory();
-    bare_s += ThreadCpuSeconds() - t0;
   };
-  for (auto _ : state) {
-    if (round++ % 2 == 0) {
-      run_api();
-      run_bare();
-    } else {
-      run_bare();
-      run_api();
-    }
-  }
+  const auto [api_s, bare_s] = drnsim::bench::RunPaired(state, run_api, run_bare);
   const double rays = static_cast<double>(state.iterations()) * static_cast<double>(f->rays.size());
   state.counters["api_rays_per_s"] = rays / api_s;
   state.counters["bare_rays_per_s"] = rays / bare_s;

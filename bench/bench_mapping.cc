@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_timing.h"
 #include "drnsim/grid/navigation_grid.h"
 #include "drnsim/mapping/beam_footprint.h"
 #include "drnsim/mapping/image_similarity.h"
@@ -492,12 +493,6 @@ void BM_IsReference(benchmark::State& state) {
 }
 BENCHMARK(BM_IsReference)->Arg(0)->Arg(120)->Arg(200)->Unit(benchmark::kMicrosecond);
 
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 // BM_IsEvaluator and BM_IsReference alternated inside one benchmark (batches of 8, each timed
 // in thread CPU time), so that the host's drift cancels out of the ratio. Counters:
 // evaluator_us and reference_us per evaluation, speedup = reference / evaluator.
@@ -507,27 +502,13 @@ void BM_IsPaired(benchmark::State& state) {
   RasterIs ref(f.grid);
   mapping::ImageSimilarityEvaluator eval(f.grid);
   constexpr int kBatch = 8;
-  double fast_s = 0, ref_s = 0;
   auto run_fast = [&] {
-    const double t0 = ThreadCpuSeconds();
     for (int b = 0; b < kBatch; ++b) benchmark::DoNotOptimize(eval.EvaluateLogOdds(in.fused));
-    fast_s += ThreadCpuSeconds() - t0;
   };
   auto run_ref = [&] {
-    const double t0 = ThreadCpuSeconds();
     for (int b = 0; b < kBatch; ++b) benchmark::DoNotOptimize(ref.Evaluate(in.fused));
-    ref_s += ThreadCpuSeconds() - t0;
   };
-  int64_t round = 0;
-  for (auto _ : state) {
-    if (round++ % 2 == 0) {
-      run_fast();
-      run_ref();
-    } else {
-      run_ref();
-      run_fast();
-    }
-  }
+  const auto [fast_s, ref_s] = bench::RunPaired(state, run_fast, run_ref);
   const double n = static_cast<double>(state.iterations()) * kBatch;
   state.counters["evaluator_us"] = 1e6 * fast_s / n;
   state.counters["reference_us"] = 1e6 * ref_s / n;

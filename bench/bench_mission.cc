@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_timing.h"
 #include "drnsim/core/random.h"
 #include "drnsim/grid/grid_model.h"
 #include "drnsim/learning/bandit.h"
@@ -35,17 +36,13 @@
 
 namespace {
 
+using drnsim::bench::ThreadCpuSeconds;
+
 using namespace drnsim;
 
 constexpr int kEpisodes = 10;
 constexpr int kAssignEvery = 20;  // MissionConfig::assign_every's default
 constexpr int kAssignUavs = 4, kAssignTargets = 4;
-
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 struct MissionSetup {
   mission::MissionConfig config;

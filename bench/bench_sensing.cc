@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_timing.h"
 #include "drnsim/core/random.h"
 #include "drnsim/grid/grid_model.h"
 #include "drnsim/sensing/radar.h"
@@ -163,12 +164,6 @@ void BM_NoiseKernel(benchmark::State& state) {
 BENCHMARK(BM_NoiseKernel)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // This thread's CPU time (s).
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 // BM_RadarCachedNoisyScan and the scalar reference alternated inside one benchmark (batches of
 // 16 scans, each timed in thread CPU time), so that the host's drift cancels out of the ratio.
 // Counters: scan_us and reference_us per scan, and speedup = reference / scan.
@@ -179,36 +174,22 @@ void BM_NoisyScanPaired(benchmark::State& state) {
   RadarScratch scratch;
   std::vector<double> out(c.cache->matrix_size());
   RandomStream rng(4, {0, 0, static_cast<uint64_t>(StreamPurpose::kRadarNoise)});
-  double fast_s = 0, ref_s = 0;
   size_t i = 0, j = 0;
   constexpr int kBatch = 16;
   auto run_fast = [&] {
-    const double t0 = ThreadCpuSeconds();
     for (int b = 0; b < kBatch; ++b, ++i) {
       c.cache->NoisyScan(free[i % free.size()], 90.0 * (i % 4), rng, scratch, out);
       benchmark::DoNotOptimize(out.data());
     }
-    fast_s += ThreadCpuSeconds() - t0;
   };
   auto run_ref = [&] {
-    const double t0 = ThreadCpuSeconds();
     for (int b = 0; b < kBatch; ++b, ++j) {
       ScalarNoisyScan(noise, c.cache->Noiseless(free[j % free.size()], static_cast<int>(j % 4)),
                       rng, out);
       benchmark::DoNotOptimize(out.data());
     }
-    ref_s += ThreadCpuSeconds() - t0;
   };
-  int64_t round = 0;
-  for (auto _ : state) {
-    if (round++ % 2 == 0) {
-      run_fast();
-      run_ref();
-    } else {
-      run_ref();
-      run_fast();
-    }
-  }
+  const auto [fast_s, ref_s] = bench::RunPaired(state, run_fast, run_ref);
   const double scans = static_cast<double>(state.iterations()) * kBatch;
   state.counters["scan_us"] = 1e6 * fast_s / scans;
   state.counters["reference_us"] = 1e6 * ref_s / scans;
