@@ -46,15 +46,23 @@ inline void StoreFloat4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
 // exactly the additions of a ray-by-ray loop, in the same (ray) order, so the float sums are
 // bit for bit those of the unfused tracer; only the loads and stores between them are gone.
 // kBlocks = gain_stride / 4 blocks of 4 floats, held in registers.
+// The next group of the deposit: b = the bin of the lowest lane left in `lanes`, and the mask
+// of the lanes left with that bin, which are removed from `lanes`.
+inline uint32_t TakeBinGroup(uint32_t& lanes, const int* bin, int& b) {
+  b = bin[__builtin_ctz(lanes)];
+  uint32_t same = 0;
+  for (int i = 0; i < kLanes; ++i) same |= static_cast<uint32_t>(bin[i] == b) << i;
+  same &= lanes;
+  lanes &= ~same;
+  return same;
+}
+
 template <int kBlocks>
 void DepositPacket(uint32_t lanes, const int* bin, const float* w, const float* gains, float* acc) {
   constexpr int kStride = 4 * kBlocks;
   while (lanes != 0) {
-    const int b = bin[__builtin_ctz(lanes)];
-    uint32_t same = 0;
-    for (int i = 0; i < kLanes; ++i) same |= static_cast<uint32_t>(bin[i] == b) << i;
-    same &= lanes;
-    lanes &= ~same;
+    int b = 0;
+    const uint32_t same = TakeBinGroup(lanes, bin, b);
     float* a = acc + static_cast<size_t>(b) * kStride;
     Float4 sum[kBlocks];
     for (int j = 0; j < kBlocks; ++j) sum[j] = LoadFloat4(a + 4 * j);
@@ -73,11 +81,8 @@ void DepositPacket(uint32_t lanes, const int* bin, const float* w, const float* 
 void DepositPacketAnyStride(uint32_t lanes, const int* bin, const float* w, const float* gains,
                             int stride, float* acc) {
   while (lanes != 0) {
-    const int b = bin[__builtin_ctz(lanes)];
-    uint32_t same = 0;
-    for (int i = 0; i < kLanes; ++i) same |= static_cast<uint32_t>(bin[i] == b) << i;
-    same &= lanes;
-    lanes &= ~same;
+    int b = 0;
+    const uint32_t same = TakeBinGroup(lanes, bin, b);
     float* a = acc + static_cast<size_t>(b) * stride;
     for (int j = 0; j < stride; j += 4) {
       Float4 sum = LoadFloat4(a + j);
