@@ -11,9 +11,11 @@ grid:
   altitude_m: 1.0
 uav:
   radius_m: 0.2
-# Starts in the large west room; the target at the far east end of the corridor.
+# Starts in the large west room; the target at the east end of the corridor, 17 moves away. The
+# rooms beyond it are cut off at Δ = 0.5 m (the door is narrower than a cell: `drnsim scene info`
+# lists them as unreachable regions); at cell_m 0.25 they are connected.
 uavs:
   - {cell: [6, 8]}
   - {cell: [8, 8]}
 targets:
-  - {name: east, cell: [36, 3]}
+  - {name: east, cell: [23, 8]}

@@ -11,10 +11,12 @@ grid:
   altitude_m: 1.2
 uav:
   radius_m: 0.2
-# Starts in the south corridor; targets in the north corridor and the west wing.
+# Starts in the south corridor; targets at the north end of the part of the building the starts
+# reach (77 moves) and in the west wing. At Δ = 0.5 m the laser map's narrow doorways close, and
+# the north corridor (1,144 free cells) is cut off from the south part: `drnsim scene info` lists it.
 uavs:
   - {cell: [57, 16]}
   - {cell: [58, 16]}
 targets:
-  - {name: north, cell: [49, 105]}
+  - {name: north, cell: [68, 67]}
   - {name: west, cell: [31, 59]}

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -9,6 +10,7 @@
 #include "drnsim/core/version.h"
 #include "drnsim/grid/grid_model.h"
 #include "drnsim/grid/map_export.h"
+#include "drnsim/grid/reachability.h"
 #include "drnsim/grid/traversability.h"
 #include "drnsim/physics/collision_world.h"
 #include "drnsim/scene/mesh_export.h"
@@ -19,10 +21,44 @@ namespace {
 
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-int BlockedMovesBetweenFreeCells(const grid::GridModel& m) {
+// The moves the UAV's sphere can sweep, and the regions of free cells they join
+// (docs/grid.md, "Reachability").
+struct MoveGraph {
+  int blocked_between_free = 0;
+  grid::Reachability reachability;
+};
+
+MoveGraph ComputeMoveGraph(const grid::GridModel& m) {
   physics::CollisionWorld world(m.soup());
   grid::Traversability t(m.grid(), world, m.spec().uav_radius_m);
-  return t.NumBlockedBetweenFreeCells();
+  std::vector<grid::CellId> starts;
+  for (const auto& u : m.uav_starts()) starts.push_back(u.cell);
+  return {t.NumBlockedBetweenFreeCells(), grid::ComputeReachability(m.grid(), t, starts)};
+}
+
+// Per region of free cells: its size, whether a UAV starts in it, its lowest cell and its
+// bounding box in cells — enough to find it on `scene grid`'s PNG.
+nlohmann::json RegionsJson(const grid::NavigationGrid& g, const grid::Reachability& r) {
+  const auto n = static_cast<size_t>(r.num_components());
+  std::vector<Eigen::Vector2i> lo(n, Eigen::Vector2i(g.width(), g.height())), hi(n, {-1, -1});
+  std::vector<grid::CellId> first(n, grid::kNoCell);
+  for (const grid::CellId c : g.free_cells()) {
+    const auto k = static_cast<size_t>(r.component[static_cast<size_t>(c)]);
+    const Eigen::Vector2i xy = g.Coords(c);
+    if (first[k] == grid::kNoCell) first[k] = c;
+    lo[k] = lo[k].cwiseMin(xy);
+    hi[k] = hi[k].cwiseMax(xy);
+  }
+  nlohmann::json regions = nlohmann::json::array();
+  for (size_t k = 0; k < n; ++k) {
+    const Eigen::Vector2i f = g.Coords(first[k]);
+    regions.push_back({{"free_cells", r.component_size[k]},
+                       {"has_uav_start", r.component_has_start[k] != 0},
+                       {"first_cell", {f.x(), f.y()}},
+                       {"cells_min", {lo[k].x(), lo[k].y()}},
+                       {"cells_max", {hi[k].x(), hi[k].y()}}});
+  }
+  return regions;
 }
 
 nlohmann::json SceneInfoJson(const grid::GridModel& m) {
@@ -47,7 +83,12 @@ nlohmann::json SceneInfoJson(const grid::GridModel& m) {
   j["free_cells"] = g.free_cells().size();
   // Directed (cell, action) pairs between two free cells that the UAV's sphere cannot sweep
   // (docs/model.md §5: Bullet sweep from centre to centre).
-  j["blocked_moves_between_free_cells"] = BlockedMovesBetweenFreeCells(m);
+  const MoveGraph moves = ComputeMoveGraph(m);
+  const auto& r = moves.reachability;
+  j["blocked_moves_between_free_cells"] = moves.blocked_between_free;
+  j["reachability"] = {{"reachable_free_cells", r.num_reachable},
+                       {"unreachable_free_cells", r.num_unreachable},
+                       {"regions", RegionsJson(g, r)}};
   // Derived radio constants (docs/model.md §3), computed from the parameters, never typed in.
   const double power = m.targets().empty() ? 10.0 : m.targets()[0].power_dbm;
   const auto rc = sensing::ComputeRadioConstants(m.spec().radio, g.cell_m(), power);
@@ -68,7 +109,8 @@ nlohmann::json SceneInfoJson(const grid::GridModel& m) {
     j["targets"].push_back({{"name", t.name},
                             {"cell", {c.x(), c.y()}},
                             {"position_m", Vec(t.position_m)},
-                            {"power_dbm", t.power_dbm}});
+                            {"power_dbm", t.power_dbm},
+                            {"reachable", r.reachable(t.cell)}});
   }
   j["drnsim_version"] = Version();
   return j;
@@ -90,6 +132,30 @@ void PrintSceneInfo(const grid::GridModel& m) {
   fmt::print("free cells  {} of {}\n", g.free_cells().size(), g.num_cells());
   fmt::print("blocked     {} moves between free cells (UAV sphere sweeps)\n",
              j["blocked_moves_between_free_cells"].get<int>());
+  const auto& reach = j["reachability"];
+  const auto& regions = reach["regions"];
+  fmt::print("reachable   {} free cells from the UAV starts, {} unreachable in {} of {} regions\n",
+             reach["reachable_free_cells"].get<int>(), reach["unreachable_free_cells"].get<int>(),
+             std::count_if(regions.begin(), regions.end(),
+                           [](const nlohmann::json& x) { return !x["has_uav_start"].get<bool>(); }),
+             regions.size());
+  // The unreachable regions, largest first (a sealed pocket, the outdoors of a house), at most 8.
+  std::vector<const nlohmann::json*> cut_off;
+  for (const auto& x : regions)
+    if (!x["has_uav_start"].get<bool>()) cut_off.push_back(&x);
+  std::stable_sort(cut_off.begin(), cut_off.end(),
+                   [](const nlohmann::json* x, const nlohmann::json* y) {
+                     return (*x)["free_cells"].get<int>() > (*y)["free_cells"].get<int>();
+                   });
+  for (size_t i = 0; i < cut_off.size() && i < 8; ++i) {
+    const auto& x = *cut_off[i];
+    fmt::print("  region    {} free cells, cells [{}, {}] .. [{}, {}], no UAV start\n",
+               x["free_cells"].get<int>(), x["cells_min"][0].get<int>(),
+               x["cells_min"][1].get<int>(), x["cells_max"][0].get<int>(),
+               x["cells_max"][1].get<int>());
+  }
+  if (cut_off.size() > 8)
+    fmt::print("  ...       {} more regions (--json lists all)\n", cut_off.size() - 8);
   fmt::print(
       "radio       RSS(1 m, LOS) {:.2f} dBm, RSS_max {:.2f} dBm, zeta {:.2f} dB, "
       "RSS_floor {:.2f} dBm (target {} dBm)\n",
@@ -103,10 +169,14 @@ void PrintSceneInfo(const grid::GridModel& m) {
                m.uav_starts()[i].heading_deg);
   }
   fmt::print("targets     {}\n", m.targets().size());
-  for (const auto& t : m.targets()) {
+  for (size_t ti = 0; ti < m.targets().size(); ++ti) {
+    const auto& t = m.targets()[ti];
     Eigen::Vector2i c = g.Coords(t.cell);
-    fmt::print("  {:<9} cell ({}, {}), at [{:.2f}, {:.2f}, {:.2f}] m, {} dBm\n", t.name, c.x(),
-               c.y(), t.position_m.x(), t.position_m.y(), t.position_m.z(), t.power_dbm);
+    fmt::print("  {:<9} cell ({}, {}), at [{:.2f}, {:.2f}, {:.2f}] m, {} dBm{}\n", t.name, c.x(),
+               c.y(), t.position_m.x(), t.position_m.y(), t.position_m.z(), t.power_dbm,
+               j["targets"][ti]["reachable"].get<bool>()
+                   ? ""
+                   : " — UNREACHABLE: no UAV start's region holds it");
   }
 }
 
@@ -167,11 +237,18 @@ void AddSceneCommands(CLI::App& app) {
       std::vector<double> p = grid::GroundTruthProbability(model->grid());
       grid::WriteRosMap(*prefix, model->grid(), p);
       std::vector<grid::MapMarker> markers;
+      // Free cells no UAV start reaches, in orange (docs/grid.md, "Reachability").
+      const MoveGraph moves = ComputeMoveGraph(*model);
+      for (const grid::CellId c : model->grid().free_cells())
+        if (!moves.reachability.reachable(c)) markers.push_back({c, 245, 160, 50});
       for (const auto& u : model->uav_starts()) markers.push_back({u.cell, 40, 90, 230});
       for (const auto& t : model->targets()) markers.push_back({t.cell, 220, 40, 40});
       grid::WriteMapPng(*prefix + ".png", model->grid(), p, markers);
-      fmt::print("wrote {0}.pgm, {0}.yaml, {0}.png ({1} x {2} cells, {3} free)\n", *prefix,
-                 model->grid().width(), model->grid().height(), model->grid().free_cells().size());
+      fmt::print(
+          "wrote {0}.pgm, {0}.yaml, {0}.png ({1} x {2} cells, {3} free, {4} of them unreachable: "
+          "orange in the PNG)\n",
+          *prefix, model->grid().width(), model->grid().height(), model->grid().free_cells().size(),
+          moves.reachability.num_unreachable);
     });
   }
   {

@@ -334,8 +334,12 @@ std::shared_ptr<const mission::MissionWorld> WorldCache::World(
   mission::CheckSceneFitsConfig(*model, config);
   const mission::MissionWorldParams params = mission::WorldParamsOf(config);
   for (const auto& e : worlds_)
-    if (e.scene == scene && e.world->params == params) return e.world;
+    if (e.scene == scene && e.world->params == params) {
+      mission::CheckTargetsReachable(*e.world, config);
+      return e.world;
+    }
   worlds_.push_back({scene, mission::BuildMissionWorld(model, params, config.threads)});
+  mission::CheckTargetsReachable(*worlds_.back().world, config);
   return worlds_.back().world;
 }
 

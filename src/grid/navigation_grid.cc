@@ -141,8 +141,15 @@ NavigationGrid NavigationGrid::Build(const scene::TriangleSoup& soup, const scen
   if (!has_geometry && !(spec.bounds_min_m && spec.bounds_max_m))
     Fail(spec, KeyOf(spec, "bounds_min_m"), "a scene without geometry and no grid bounds",
          "geometry, or both bounds_min_m and bounds_max_m");
-  const Eigen::Vector2d lo = spec.bounds_min_m ? *spec.bounds_min_m : soup_min;
-  const Eigen::Vector2d hi = spec.bounds_max_m ? *spec.bounds_max_m : soup_max;
+  // Automatic bounds are rounded to the snap lattice (docs/grid.md, "Footprint"): the cell
+  // boundaries then sit at round coordinates, where a building's faces usually are, and the same
+  // building loaded two ways (float noise of a few µm between them) gets the same cells.
+  auto snapped = [&](const Eigen::Vector2d& v) -> Eigen::Vector2d {
+    if (!(spec.bounds_snap_m > 0)) return v;
+    return (v / spec.bounds_snap_m).array().round() * spec.bounds_snap_m;
+  };
+  const Eigen::Vector2d lo = spec.bounds_min_m ? *spec.bounds_min_m : snapped(soup_min);
+  const Eigen::Vector2d hi = spec.bounds_max_m ? *spec.bounds_max_m : snapped(soup_max);
   if (!lo.allFinite())
     Fail(spec, KeyOf(spec, "bounds_min_m"), fmt::format("[{}, {}]", lo.x(), lo.y()),
          "finite coordinates in metres");

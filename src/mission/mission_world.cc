@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -46,10 +47,45 @@ void CheckSceneFitsConfig(const grid::GridModel& model, const MissionConfig& con
     ThrowInputError(spec.file, 0, "targets", "no targets", "at least one target");
 }
 
+void CheckTargetsReachable(const MissionWorld& world, const MissionConfig& config) {
+  const auto& model = *world.model;
+  const auto& spec = model.spec();
+  if (spec.grid.unreachable_targets == scene::UnreachableTargets::kAllow) return;
+  const auto& g = model.grid();
+  const auto& r = world.reachability;
+  const size_t flying = std::min(model.uav_starts().size(), static_cast<size_t>(config.uavs));
+  // The regions the flying UAVs start in, and their free cells (for the message).
+  std::vector<uint8_t> flown(r.component_size.size(), 0);
+  int flown_cells = 0;
+  for (size_t i = 0; i < flying; ++i) {
+    const auto k =
+        static_cast<size_t>(r.component[static_cast<size_t>(model.uav_starts()[i].cell)]);
+    if (!flown[k]) flown_cells += r.component_size[k];
+    flown[k] = 1;
+  }
+  for (size_t t = 0; t < model.targets().size(); ++t) {
+    const auto& target = model.targets()[t];
+    const auto k = static_cast<size_t>(r.component[static_cast<size_t>(target.cell)]);
+    if (flown[k]) continue;
+    const Eigen::Vector2i c = g.Coords(target.cell);
+    const auto& ref = spec.targets[t].at.ref;
+    ThrowInputError(
+        ref.file, ref.line, ref.key,
+        fmt::format("target '{}' in cell [{}, {}], in a region of {} free cells that none of the "
+                    "{} flying UAVs' starts reaches (they reach {} of the grid's {} free cells)",
+                    target.name, c.x(), c.y(), r.component_size[k], flying, flown_cells,
+                    g.free_cells().size()),
+        "a target in a cell a UAV can fly to (`drnsim scene info` lists the regions), or "
+        "grid.unreachable_targets: allow in the scene");
+  }
+}
+
 std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid::GridModel> model,
                                                       const MissionConfig& config) {
   CheckSceneFitsConfig(*model, config);
-  return BuildMissionWorld(std::move(model), WorldParamsOf(config), config.threads);
+  auto world = BuildMissionWorld(std::move(model), WorldParamsOf(config), config.threads);
+  CheckTargetsReachable(*world, config);
+  return world;
 }
 
 std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid::GridModel> model,
@@ -100,6 +136,11 @@ std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid
   }
   w->collision = std::make_unique<physics::CollisionWorld>(model->soup());
   w->traversability = std::make_unique<grid::Traversability>(g, *w->collision, spec.uav_radius_m);
+  {
+    std::vector<grid::CellId> starts;
+    for (const auto& u : model->uav_starts()) starts.push_back(u.cell);
+    w->reachability = grid::ComputeReachability(g, *w->traversability, starts);
+  }
   if (params.mode == Mode::kFlight)
     w->flight_building = std::make_unique<physics::FlightBuilding>(model->soup());
 

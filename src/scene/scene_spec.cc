@@ -31,6 +31,14 @@ std::vector<params::Field> Fields(GridSpec& g) {
       PositiveLength("cell_m", g.cell_m, "a positive cell size in metres").Doc("Δ, cell side"),
       PositiveLength("altitude_m", g.altitude_m, "a positive altitude in metres")
           .Doc("h, flight altitude"),
+      params::Double("bounds_snap_m", g.bounds_snap_m)
+          .In(0, 1)
+          .Unit("m")
+          .Doc("automatic bounds rounded to multiples of this (0: not rounded), so that float "
+               "noise in the geometry cannot move cell boundaries (docs/grid.md)"),
+      params::Enum("unreachable_targets", g.unreachable_targets, kUnreachableTargetsNames)
+          .Doc("a target that no flying UAV's start can reach: `error` (exit 2) or `allow` "
+               "(docs/grid.md, \"Reachability\")"),
   };
 }
 

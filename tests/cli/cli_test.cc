@@ -133,6 +133,47 @@ TEST(Cli, SceneGridWritesRosMapAndPng) {
   EXPECT_EQ(std::count(px.begin(), px.end(), char(0)), 107);
 }
 
+// Two rooms without a door, the target in the east one (docs/grid.md, "Reachability"): scene
+// info counts the regions by hand (12 + 12 free cells), marks the target, and a run refuses it
+// with exit 2 naming the target's key — until a UAV starts in its room.
+TEST(Cli, UnreachableTargetIsReportedAndRefused) {
+  const std::string dir = drnsim::test::TempDir();
+  auto scene = [](const char* east_row) {
+    return std::string(
+               "name: two-rooms\ngeometry:\n  plans:\n    - ascii: |\n        ###########\n"
+               "        #A...#....#\n        #....#..S.#\n        ") +
+           east_row +
+           "\n        ###########\nuavs:\n  - {mark: A}\n  - {mark: B}\n"
+           "targets:\n  - {mark: S, name: victim}\n";
+  };
+  WriteText(dir + "/cut.yaml", scene("#B...#....#"));
+  Result info = RunDrnsim("scene info " + dir + "/cut.yaml --json");
+  ASSERT_EQ(info.exit_code, 0) << info.out;
+  const auto j = nlohmann::json::parse(info.out);
+  EXPECT_EQ(j["reachability"]["reachable_free_cells"], 12);
+  EXPECT_EQ(j["reachability"]["unreachable_free_cells"], 12);
+  ASSERT_EQ(j["reachability"]["regions"].size(), 2u);
+  EXPECT_EQ(j["reachability"]["regions"][1]["cells_min"], nlohmann::json({6, 1}));
+  EXPECT_EQ(j["reachability"]["regions"][1]["cells_max"], nlohmann::json({9, 3}));
+  EXPECT_EQ(j["targets"][0]["reachable"], false);
+  Result text = RunDrnsim("scene info " + dir + "/cut.yaml");
+  EXPECT_THAT(text.out, HasSubstr("reachable   12 free cells from the UAV starts, 12 unreachable"));
+  EXPECT_THAT(text.out, HasSubstr("UNREACHABLE"));
+  Result run = RunDrnsim("run " + dir + "/cut.yaml --set mc_runs=1 --set episodes=1 --out " + dir +
+                         "/out --quiet");
+  EXPECT_EQ(run.exit_code, 2) << run.out;
+  EXPECT_THAT(run.out, HasSubstr("key 'targets[0].mark': got target 'victim' in cell [8, 2]"));
+  // Negative control: UAV B in the east room.
+  WriteText(dir + "/open.yaml", scene("#....#B...#"));
+  Result ok = RunDrnsim("scene info " + dir + "/open.yaml --json");
+  ASSERT_EQ(ok.exit_code, 0) << ok.out;
+  EXPECT_EQ(nlohmann::json::parse(ok.out)["reachability"]["unreachable_free_cells"], 0);
+  EXPECT_EQ(nlohmann::json::parse(ok.out)["targets"][0]["reachable"], true);
+  Result run2 = RunDrnsim("run " + dir + "/open.yaml --set mc_runs=1 --set episodes=1 --out " +
+                          dir + "/out2 --quiet");
+  EXPECT_EQ(run2.exit_code, 0) << run2.out;
+}
+
 // Every bad-input case: exit code 2 and one message naming the file, line and key.
 TEST(Cli, BadScenesExitWithCode2AndANamedKey) {
   std::string dir = drnsim::test::TempDir();

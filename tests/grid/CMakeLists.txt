@@ -4,5 +4,6 @@ drnsim_add_test(grid_test
     navigation_grid_test.cc
     traversability_test.cc
     move_resolution_test.cc
+    reachability_test.cc
     grid_model_test.cc
   DEPS drnsim::grid)

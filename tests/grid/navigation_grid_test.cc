@@ -259,6 +259,7 @@ TEST(NavigationGrid, CellAtCentreAndBoxAgree) {
   scene::GridSpec spec;
   spec.cell_m = 0.3;
   spec.altitude_m = 1.2;
+  spec.bounds_snap_m = 0;  // the float origin as it is
   const NavigationGrid g = NavigationGrid::Build(soup, spec, 0.15);
   EXPECT_EQ(g.origin_m(), Vector2d(double(-3.3f), double(7.1f)));
   EXPECT_EQ(g.width(), 21);   // 6.2 / 0.3 = 20.67
@@ -317,6 +318,40 @@ TEST(NavigationGrid, DefaultFootprintIsTheSoupsBoundsInWholeCells) {
     EXPECT_EQ(g.height(), 10);
     EXPECT_TRUE(OccupiedCells(g).empty());
   }
+}
+
+// The same walls with a floor whose west edge moves by float noise (δ of a few µm, as when a
+// building is loaded two ways): the automatic origin is rounded to bounds_snap_m, so the cells
+// do not change; without rounding (bounds_snap_m = 0), a 4 µm shift pushes the wall's faces
+// 4 µm into the neighbouring columns, which then count as occupied (the negative control).
+TEST(NavigationGrid, SnappedAutomaticBoundsAbsorbFloatNoise) {
+  auto build = [](float dx, double snap_m) {
+    scene::TriangleSoup soup;
+    AddFloorAndCeiling(soup, dx, 0, 5, 5, 3);
+    soup.AddBox({2.0f, 0, 0}, {2.5f, 5, 3}, soup.InternMaterial("wall"));
+    scene::GridSpec spec;
+    spec.bounds_snap_m = snap_m;
+    return NavigationGrid::Build(soup, spec, 0.2);
+  };
+  const NavigationGrid reference = build(0, 1e-3);
+  ASSERT_EQ(reference.width(), 10);
+  ASSERT_EQ(reference.free_cells().size(), 90u);  // column 4 is the wall
+  for (float dx : {-4e-6f, 4e-6f, -4e-4f, 4e-4f, -3e-7f}) {
+    const NavigationGrid g = build(dx, 1e-3);
+    EXPECT_EQ(g.origin_m(), Vector2d(0, 0)) << dx;
+    EXPECT_EQ(g.width(), 10) << dx;
+    EXPECT_EQ(g.occupancy(), reference.occupancy()) << dx;
+  }
+  const NavigationGrid unsnapped = build(-4e-6f, 0);
+  EXPECT_NE(unsnapped.origin_m(), Vector2d(0, 0));
+  EXPECT_EQ(unsnapped.free_cells().size(), 80u) << "the wall's east face now enters column 5";
+  // Explicit bounds are never rounded.
+  scene::TriangleSoup soup;
+  AddFloorAndCeiling(soup, 0, 0, 5, 5, 3);
+  scene::GridSpec spec;
+  spec.bounds_min_m = Vector2d(-4e-6, 0);
+  spec.bounds_max_m = Vector2d(5, 5);
+  EXPECT_EQ(NavigationGrid::Build(soup, spec, 0.2).origin_m(), Vector2d(-4e-6, 0));
 }
 
 TEST(NavigationGrid, CellsOutsideTheSceneAreOccupied) {

@@ -27,6 +27,9 @@ std::shared_ptr<const grid::GridModel> Model(const std::string& yaml) {
 MissionConfig Config(std::vector<std::string> sets) { return LoadMissionConfig("", sets); }
 
 // A room for two UAVs (the radius is a parameter: 0.3 m makes adjacent starts overlap).
+// A sphere wider than half a cell blocks the grid's moves beside walls, which can cut the target's
+// corner off the move graph (docs/grid.md, "Reachability"); these tests are about flight, so the
+// scene allows it.
 std::string Room(double radius_m, const char* uav_row) {
   return std::string(R"(name: room
 geometry:
@@ -38,7 +41,7 @@ geometry:
          uav_row + R"(#
         #.......S#
         ##########
-grid: {cell_m: 0.5, altitude_m: 1.5}
+grid: {cell_m: 0.5, altitude_m: 1.5, unreachable_targets: allow}
 uav: {radius_m: )" +
          std::to_string(radius_m) +
          R"(}

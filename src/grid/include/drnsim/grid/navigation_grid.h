@@ -58,9 +58,11 @@ class NavigationGrid {
   ///  - its x–y rectangle lies outside the soup's x–y bounding box (sharing at most its
   ///    border): cells outside the scene are occupied.
   ///
-  /// Footprint: the origin is `spec.bounds_min_m`, else the soup's x–y minimum corner; the
-  /// far corner is `spec.bounds_max_m`, else the soup's x–y maximum corner, widened to whole
-  /// cells (see kWidenSlack).
+  /// Footprint: the origin is `spec.bounds_min_m`, else the soup's x–y minimum corner rounded
+  /// to the nearest multiple of `spec.bounds_snap_m` (when > 0); the far corner is
+  /// `spec.bounds_max_m`, else the soup's x–y maximum corner rounded the same way, widened to
+  /// whole cells (see kWidenSlack). Rounding may leave up to bounds_snap_m / 2 of geometry
+  /// outside the grid's rectangle.
   ///
   /// Throws InputError (naming `spec.ref`'s file, line and key) when cell_m is not > 0, the
   /// altitude or a bound is not finite, bounds_min ≥ bounds_max in x or y, uav_radius_m is

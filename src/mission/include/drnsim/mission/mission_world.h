@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "drnsim/grid/grid_model.h"
+#include "drnsim/grid/reachability.h"
 #include "drnsim/grid/traversability.h"
 #include "drnsim/mapping/beam_footprint.h"
 #include "drnsim/mapping/mapping_params.h"
@@ -56,6 +57,9 @@ struct MissionWorld {
   /// shared read-only by every run's FlightWorld, on any thread (physics::FlightBuilding).
   std::unique_ptr<const physics::FlightBuilding> flight_building;
   std::unique_ptr<const grid::Traversability> traversability;
+  /// Components of the free cells under traversability's open moves, with the scene's UAV
+  /// starts (all of them) as the starts (docs/grid.md, "Reachability").
+  grid::Reachability reachability;
   scene::RadarParams radar;  ///< the scene's, with the config's range
   std::unique_ptr<const sensing::RadarModel> radar_model;
   /// Grid mode only (null in flight mode, which traces every scan at the true pose).
@@ -100,6 +104,11 @@ scene::RadarParams RadarParamsFor(const scene::RadarParams& scene_radar, double 
 /// starts or no target.
 void CheckSceneFitsConfig(const grid::GridModel& model, const MissionConfig& config);
 
+/// Throws InputError naming the target's file, line and key when a target lies in a region that
+/// none of the `config.uavs` flying UAVs' starts reaches (docs/grid.md, "Reachability"), unless
+/// the scene's grid.unreachable_targets is `allow`.
+void CheckTargetsReachable(const MissionWorld& world, const MissionConfig& config);
+
 /// Makes a world's sensor once the rest of its sensing is built (radar_model, radar_cache): the
 /// seam through which a program plugs in another ScanSensor (sensing/scan_sensor.h). Null = the
 /// 140 GHz radar of docs/model.md §4 (RadarSensor). Configs and world caches (which key on
@@ -113,7 +122,8 @@ std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid
                                                       const MissionWorldParams& params, int threads,
                                                       const SensorFactory& make_sensor = nullptr);
 
-/// CheckSceneFitsConfig, then the world of WorldParamsOf(config) on config.threads threads.
+/// CheckSceneFitsConfig, then the world of WorldParamsOf(config) on config.threads threads,
+/// then CheckTargetsReachable.
 std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid::GridModel> model,
                                                       const MissionConfig& config);
 

@@ -67,9 +67,24 @@ struct PlanSource {
   SourceRef ref;
 };
 
+/// What a scene's target that no UAV start can reach is (docs/grid.md, "Reachability").
+enum class UnreachableTargets : uint8_t {
+  kError = 0,  ///< an input error (exit 2): the mission could never succeed
+  kAllow = 1,  ///< accepted (a scene that studies detection through walls, say)
+};
+inline constexpr params::Name<UnreachableTargets> kUnreachableTargetsNames[] = {
+    {UnreachableTargets::kError, "error"},
+    {UnreachableTargets::kAllow, "allow"},
+};
+
 struct GridSpec {
   double cell_m = 0.5;      ///< Δ, side of a square cell (docs/model.md §1)
   double altitude_m = 1.5;  ///< h, the UAVs' flight altitude (docs/model.md §1)
+  /// Automatic bounds (no bounds_min_m / bounds_max_m) are rounded to the nearest multiple of
+  /// this (m; 0 = not rounded), so that a building loaded two ways whose coordinates differ by
+  /// float noise gets the same cell boundaries (docs/grid.md, "Footprint").
+  double bounds_snap_m = 1e-3;
+  UnreachableTargets unreachable_targets = UnreachableTargets::kError;
   /// Grid footprint; absent = the geometry's x–y bounds, widened to whole cells.
   std::optional<Eigen::Vector2d> bounds_min_m;
   std::optional<Eigen::Vector2d> bounds_max_m;
