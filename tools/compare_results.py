@@ -12,7 +12,8 @@ Used to show that a change is bit-identical: e.g. `drnsim experiment all --mc 2`
 """
 import json, os, sys
 TIMING = {"wall_s", "world_build_s", "uav_steps_per_s", "uav_steps_per_cpu_s", "cpu_s", "build_s",
-          "seconds", "elapsed_s", "date", "started", "finished_at", "runs_resumed", "timing", "world_build_cpu_s"}
+          "seconds", "elapsed_s", "date", "started", "finished_at", "runs_resumed", "timing", "world_build_cpu_s",
+          "radar_cache"}  # radar_cache: how the world's cache filled (lazy, disk), not a result
 def strip(x):
     if isinstance(x, dict):
         return {k: strip(v) for k, v in x.items() if k not in TIMING and not k.endswith("_s") and "per_s" not in k}

@@ -12,6 +12,7 @@
 #include "drnsim/experiment/result_files.h"
 #include "drnsim/experiment/run_directory.h"
 #include "drnsim/scene/scene_file.h"
+#include "drnsim/sensing/radar_cache_file.h"
 #include "stop_handling.h"
 
 namespace drnsim::cli {
@@ -23,6 +24,7 @@ struct RunArgs {
   std::string config;
   std::string resume;
   int64_t seed = -1;
+  bool no_cache = false;
   CommonOptions common;
 };
 
@@ -34,6 +36,17 @@ std::string DefaultOutDir(const std::string& scene) {
   std::string dir = fmt::format("out/run-{}-{}", base, stamp);
   for (int i = 2; fs::exists(dir); ++i) dir = fmt::format("out/run-{}-{}-{}", base, stamp, i);
   return dir;
+}
+
+// The disk cache is a speed-up: a folder that refuses the write costs a warning, not the run.
+void SaveCache(const mission::MissionWorld& world) {
+  try {
+    mission::SaveWorldCache(world);
+  } catch (const EnvironmentError& e) {
+    fmt::print(stderr, "drnsim: warning: radar cache not saved: {}\n", e.what());
+  } catch (const std::filesystem::filesystem_error& e) {
+    fmt::print(stderr, "drnsim: warning: radar cache not saved: {}\n", e.what());
+  }
 }
 }  // namespace
 
@@ -52,6 +65,8 @@ void AddRunCommand(CLI::App& app) {
                   "continue the run stored in this directory (its config.yaml)");
   run->add_option("--seed", args->seed, "random seed (config key seed)");
   AddMc(run, args->common, "Monte Carlo runs (config key mc_runs)");
+  run->add_flag("--no-cache", args->no_cache,
+                "neither read nor write the radar cache on disk (config key disk_cache: off)");
   run->callback([args] {
     const CommonOptions& common = args->common;
     ValidateCommonOptions(common);
@@ -96,7 +111,10 @@ void AddRunCommand(CLI::App& app) {
                  config.reward.eta, config.reward.xi1, config.reward.xi2, config.mc_runs,
                  config.episodes, config.steps, config.radar_range_m,
                  config.radar_noise ? "on" : "off", mission::ToString(config.mode));
-    auto world = mission::BuildMissionWorld(model, config);
+    mission::WorldBuildOptions build = mission::BuildOptionsOf(config);
+    build.progress = !common.quiet;
+    if (config.disk_cache && !args->no_cache) build.disk_cache_dir = sensing::DefaultCacheDir();
+    auto world = mission::BuildMissionWorld(model, config, build);
     experiment::MonteCarloOptions opt;
     opt.out_dir = out;
     opt.resume = resume;
@@ -109,12 +127,14 @@ void AddRunCommand(CLI::App& app) {
     try {
       mc = experiment::RunMonteCarlo(*world, config, opt);
     } catch (const experiment::Interrupted& e) {
+      SaveCache(*world);  // what the stopped runs traced serves the resumed ones
       ExitInterrupted(e, ShellCommand({"drnsim", "run", "--resume", out}));
     }
+    SaveCache(*world);
     experiment::WriteMonteCarloOutputs(out, *world, config, mc, scene);
     fmt::print("{}", experiment::SrTable(mc, config));
-    fmt::print("mean k_hat {:.2f}; {} UAV-steps in {:.2f} s ({:.0f} UAV-steps/s); results in {}\n",
-               mc.sr.mean_khat, mc.uav_steps, mc.wall_s,
+    fmt::print("mean k_hat {:.2f}; {}; {} UAV-steps in {:.2f} s ({:.0f} UAV-steps/s); results in {}\n",
+               mc.sr.mean_khat, experiment::WorldBuildLine(*world), mc.uav_steps, mc.wall_s,
                mc.wall_s > 0 ? double(mc.uav_steps) / mc.wall_s : 0.0, out);
   });
 }

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -265,6 +266,19 @@ void WriteMonteCarloOutputs(const std::string& dir, const mission::MissionWorld&
   j["wall_s"] = mc.wall_s;
   j["cpu_s"] = mc.cpu_s;
   j["world_build_s"] = world.build_s;
+  j["world_build_wall_s"] = world.build_s;
+  j["world_build_cpu_s"] = world.build_cpu_s;
+  if (world.radar_cache) {
+    // How the cache filled (docs/performance.md, "World build"): not a result, so
+    // tools/compare_results.py ignores it.
+    const auto& c = *world.radar_cache;
+    j["radar_cache"] = {{"entries", c.num_entries()},
+                        {"ready", c.num_ready()},
+                        {"traced", c.num_traced()},
+                        {"traced_in_build", world.radar_cache_traced_in_build},
+                        {"from_disk", world.radar_cache_from_disk},
+                        {"file", world.radar_cache_file.string()}};
+  }
   j["free_range_m"] = world.mapping.free_range_m;
   const int64_t fresh =
       mc.uav_steps * (config.mc_runs - mc.runs_resumed) / std::max(1, config.mc_runs);
@@ -272,6 +286,33 @@ void WriteMonteCarloOutputs(const std::string& dir, const mission::MissionWorld&
   j["uav_steps_per_cpu_s"] = mc.cpu_s > 0 ? double(fresh) / mc.cpu_s : 0.0;
   WriteFileAtomic((fs::path(dir) / "summary.json").string(),
                   j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+}
+
+namespace {
+std::string Thousands(uint64_t n) {
+  std::string d = std::to_string(n), out;
+  for (size_t i = 0; i < d.size(); ++i) {
+    if (i > 0 && (d.size() - i) % 3 == 0) out += ',';
+    out += d[i];
+  }
+  return out;
+}
+}  // namespace
+
+std::string WorldBuildLine(const mission::MissionWorld& world) {
+  std::string line =
+      fmt::format("world built in {:.1f} s ({:.1f} s CPU", world.build_s, world.build_cpu_s);
+  if (world.radar_cache) {
+    const auto& c = *world.radar_cache;
+    const uint64_t traced = static_cast<uint64_t>(c.num_traced());
+    const uint64_t in_runs = traced - std::min<uint64_t>(traced, world.radar_cache_traced_in_build);
+    line += fmt::format("; radar cache {} of {} entries traced", Thousands(traced),
+                        Thousands(c.num_entries()));
+    if (in_runs > 0) line += fmt::format(" ({} during the runs)", Thousands(in_runs));
+    if (!world.radar_cache_file.empty())
+      line += fmt::format(", {} from disk", Thousands(world.radar_cache_from_disk));
+  }
+  return line + ")";
 }
 
 std::string SrTable(const MonteCarloResult& mc, const mission::MissionConfig& config) {

@@ -112,6 +112,22 @@ std::vector<params::Field> Fields(MissionConfig& c) {
           .NotWritten()
           .Doc("worker threads, 0 = all cores; results never depend on it, so config.yaml "
                "does not hold it"),
+      Enum("radar_cache", c.radar_cache, kRadarCacheFillNames)
+          .NotWritten()
+          .Doc("grid mode: trace each (cell, heading) entry of the radar cache on its first use "
+               "(`lazy`) or all of them before the runs (`eager`); results never depend on it "
+               "(docs/performance.md, \"World build\")"),
+      Bool("disk_cache", c.disk_cache)
+          .Words("on", "off")
+          .NotWritten()
+          .Doc("`drnsim run`: keep the traced radar cache entries on disk across runs "
+               "(`$DRNSIM_CACHE_DIR`, else `$XDG_CACHE_HOME/drnsim`, else `~/.cache/drnsim`); "
+               "`--no-cache` = off"),
+      Double("disk_cache_max_gib", c.disk_cache_max_gib)
+          .In(0, 1e6)
+          .Unit("GiB")
+          .NotWritten()
+          .Doc("bound of the disk cache folder: least recently used files are deleted beyond it"),
       Enum("mode", c.mode, kModeNames)
           .Doc("`grid` (moves and cached sensing on the grid) or `flight` (UAVs as Bullet rigid "
                "bodies, sensing at the true pose; docs/flight.md)"),

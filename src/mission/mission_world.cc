@@ -1,17 +1,113 @@
 #include "drnsim/mission/mission_world.h"
 
 #include <fmt/format.h>
+#include <time.h>
+#include <unistd.h>
 
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+#include <thread>
 
 #include "drnsim/core/error.h"
 #include "drnsim/mapping/occupancy_belief.h"
+#include "drnsim/sensing/radar_cache_file.h"
 #include "drnsim/sensing/radar_sensor.h"
 #include "drnsim/sensing/radar_wall.h"
 
 namespace drnsim::mission {
+namespace {
+
+double ProcessCpuS() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// The build's steps, timed; with progress on, a step still running after a second shows a
+// line on a terminal, refreshed four times a second ("drnsim: building radar cache: 40 %"),
+// and erased when it ends; the build's one-line summary follows if it took over a second,
+// terminal or not (docs/performance.md, "World build").
+class BuildSteps {
+ public:
+  BuildSteps(bool progress, std::vector<WorldBuildStep>& steps)
+      : progress_(progress), tty_(progress && isatty(STDERR_FILENO)), steps_(steps) {}
+
+  /// Runs `fn` as step `name`; `fraction` (optional) says how much of it is done.
+  template <class F>
+  void Run(const char* name, F&& fn, std::function<double()> fraction = {}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::thread monitor;
+    bool shown = false;
+    if (tty_) {
+      done_ = false;
+      monitor = std::thread([&] {
+        std::unique_lock lock(mutex_);
+        while (!cv_.wait_for(lock, std::chrono::milliseconds(250), [&] { return done_; })) {
+          const double s =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          if (s < 1.0) continue;
+          if (fraction)
+            std::fprintf(stderr, "\rdrnsim: building %s: %.0f %% (%.0f s)\033[K", name,
+                         100.0 * std::clamp(fraction(), 0.0, 1.0), s);
+          else
+            std::fprintf(stderr, "\rdrnsim: building %s (%.0f s)\033[K", name, s);
+          std::fflush(stderr);
+          shown = true;
+        }
+      });
+    }
+    auto stop = [&] {
+      if (!monitor.joinable()) return;
+      {
+        std::lock_guard lock(mutex_);
+        done_ = true;
+      }
+      cv_.notify_all();
+      monitor.join();
+      if (shown) std::fprintf(stderr, "\r\033[K");
+    };
+    try {
+      fn();
+    } catch (...) {
+      stop();
+      throw;
+    }
+    stop();
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (s >= 0.01) steps_.push_back({name, s});
+  }
+
+  void Summary(const MissionWorld& w) const {
+    if (!progress_ || w.build_s < 1.0) return;
+    std::string parts;
+    for (const auto& st : steps_)
+      parts += fmt::format("{}{} {:.1f} s", parts.empty() ? "" : ", ", st.name, st.wall_s);
+    std::fprintf(stderr, "drnsim: world built in %.1f s (%.1f s CPU; %s)\n", w.build_s,
+                 w.build_cpu_s, parts.c_str());
+  }
+
+ private:
+  bool progress_, tty_;
+  std::vector<WorldBuildStep>& steps_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool done_ = false;
+};
+
+}  // namespace
+
+WorldBuildOptions BuildOptionsOf(const MissionConfig& config) {
+  WorldBuildOptions o;
+  o.threads = config.threads;
+  o.radar_cache = config.radar_cache;
+  o.disk_cache_max_bytes =
+      static_cast<uint64_t>(config.disk_cache_max_gib * static_cast<double>(uint64_t{1} << 30));
+  return o;
+}
 
 scene::RadarParams RadarParamsFor(const scene::RadarParams& scene_radar, double range_m) {
   scene::RadarParams p = scene_radar;
@@ -48,14 +144,31 @@ void CheckSceneFitsConfig(const grid::GridModel& model, const MissionConfig& con
 
 std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid::GridModel> model,
                                                       const MissionConfig& config) {
+  return BuildMissionWorld(std::move(model), config, BuildOptionsOf(config));
+}
+
+std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid::GridModel> model,
+                                                      const MissionConfig& config,
+                                                      const WorldBuildOptions& options) {
   CheckSceneFitsConfig(*model, config);
-  return BuildMissionWorld(std::move(model), WorldParamsOf(config), config.threads);
+  return BuildMissionWorld(std::move(model), WorldParamsOf(config), options);
 }
 
 std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid::GridModel> model,
                                                       const MissionWorldParams& params, int threads,
                                                       const SensorFactory& make_sensor) {
-  auto t0 = std::chrono::steady_clock::now();
+  WorldBuildOptions options;
+  options.threads = threads;
+  return BuildMissionWorld(std::move(model), params, options, make_sensor);
+}
+
+std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid::GridModel> model,
+                                                      const MissionWorldParams& params,
+                                                      const WorldBuildOptions& options,
+                                                      const SensorFactory& make_sensor) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = ProcessCpuS();
+  const int threads = options.threads;
   const auto& spec = model->spec();
   auto w = std::make_shared<MissionWorld>();
   w->params = params;
@@ -98,10 +211,17 @@ std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid
                       "at most 8 GiB of cached scans (a coarser grid, fewer radar.num_beams or "
                       "a shorter radar.range_m)");
   }
-  w->collision = std::make_unique<physics::CollisionWorld>(model->soup());
-  w->traversability = std::make_unique<grid::Traversability>(g, *w->collision, spec.uav_radius_m);
+  BuildSteps steps(options.progress, w->build_steps);
+  steps.Run("collision world",
+            [&] { w->collision = std::make_unique<physics::CollisionWorld>(model->soup()); });
+  steps.Run("traversability", [&] {
+    w->traversability =
+        std::make_unique<grid::Traversability>(g, *w->collision, spec.uav_radius_m);
+  });
   if (params.mode == Mode::kFlight)
-    w->flight_building = std::make_unique<physics::FlightBuilding>(model->soup());
+    steps.Run("flight building", [&] {
+      w->flight_building = std::make_unique<physics::FlightBuilding>(model->soup());
+    });
 
   w->radar = radar;
   auto fan = std::make_shared<const sensing::RadarFan>(w->radar);
@@ -111,16 +231,47 @@ std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid
         return s;
       }());
   const bool grid_mode = params.mode == Mode::kGrid;
-  if (grid_mode)
-    w->radar_cache = std::make_unique<sensing::RadarCache>(
-        sensing::RadarCache::Build(*w->radar_model, g, threads));
+  if (grid_mode) {
+    // docs/performance.md, "World build": the entries from the disk cache first, then (eager)
+    // the rest traced, or (lazy) each traced on its first use.
+    auto cache = std::make_unique<sensing::RadarCache>(
+        sensing::RadarCache::Build(*w->radar_model, g, threads, sensing::RadarCacheFill::kLazy));
+    if (!options.disk_cache_dir.empty()) {
+      steps.Run("radar cache from disk", [&] {
+        w->radar_cache_key = sensing::RadarCacheKey(model->soup(), *cache);
+        w->radar_cache_file =
+            sensing::RadarCacheFilePath(options.disk_cache_dir, w->radar_cache_key);
+        w->disk_cache_max_bytes = options.disk_cache_max_bytes;
+        const sensing::RadarCacheLoad load =
+            sensing::LoadRadarCacheFile(*cache, w->radar_cache_key, w->radar_cache_file);
+        w->radar_cache_from_disk = load.filled;
+        w->radar_cache_file_problem = load.problem;
+        if (!load.problem.empty())
+          std::fprintf(stderr, "drnsim: warning: %s: %s; ignored, it will be rewritten\n",
+                       w->radar_cache_file.c_str(), load.problem.c_str());
+      });
+    }
+    // A noiseless world measures every lattice pose below, so it needs every entry: traced
+    // here in parallel rather than one by one there.
+    if (options.radar_cache == sensing::RadarCacheFill::kEager || !params.radar_noise) {
+      const sensing::RadarCache& c = *cache;
+      const double todo =
+          static_cast<double>(c.num_entries() - static_cast<size_t>(c.num_filled()));
+      steps.Run(
+          "radar cache", [&] { c.TraceAll(threads); },
+          [&] { return todo > 0 ? static_cast<double>(c.num_traced()) / todo : 1.0; });
+    }
+    w->radar_cache_traced_in_build = static_cast<size_t>(cache->num_traced());
+    w->radar_cache = std::move(cache);
+  }
   if (make_sensor)
     w->sensor = make_sensor(*w);
   else
     w->sensor = std::make_unique<sensing::RadarSensor>(*w->radar_model, w->radar_cache.get());
   DRNSIM_DEMAND(w->sensor != nullptr);
   w->scan_geometry = w->sensor->geometry();
-  w->los = std::make_unique<sensing::LosCache>(sensing::LosCache::Build(*model));
+  steps.Run("LOS cache",
+            [&] { w->los = std::make_unique<sensing::LosCache>(sensing::LosCache::Build(*model)); });
   w->links = std::make_unique<sensing::LinkTracer>(*model);
   for (const auto& t : model->targets())
     w->radio.push_back(sensing::ComputeRadioConstants(spec.radio, g.cell_m(), t.power_dbm));
@@ -128,12 +279,14 @@ std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid
   w->mapping = params.mapping;
   if (params.free_range_from_radar)
     w->mapping.free_range_m = sensing::FreeRangeM(*fan, spec.Material("default").reflectivity);
-  w->footprints = std::make_unique<mapping::BeamFootprintCache>(g, w->scan_geometry, w->mapping);
+  steps.Run("footprints", [&] {
+    w->footprints = std::make_unique<mapping::BeamFootprintCache>(g, w->scan_geometry, w->mapping);
+  });
 
   w->cell_slot.assign(static_cast<size_t>(g.num_cells()), -1);
   for (size_t i = 0; i < g.free_cells().size(); ++i)
     w->cell_slot[static_cast<size_t>(g.free_cells()[i])] = static_cast<int32_t>(i);
-  if (grid_mode && !params.radar_noise) {
+  if (grid_mode && !params.radar_noise) steps.Run("noiseless scans and marks", [&] {
     // The noiseless measurement is a pure function of the pose (ScanSensor::Measure), so its
     // scan at every lattice pose is measured once here.
     w->noiseless_scans.resize(g.free_cells().size() * 4);
@@ -159,9 +312,26 @@ std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid
         w->noiseless_marks.insert(w->noiseless_marks.end(), marks.begin(), marks.end());
         w->mark_offsets.push_back(static_cast<uint32_t>(w->noiseless_marks.size()));
       }
-  }
+  });
   w->build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  w->build_cpu_s = ProcessCpuS() - cpu0;
+  steps.Summary(*w);
   return w;
+}
+
+WorldCacheSave SaveWorldCache(const MissionWorld& world) {
+  WorldCacheSave out;
+  if (world.radar_cache_file.empty() || world.radar_cache == nullptr) return out;
+  const sensing::RadarCache& cache = *world.radar_cache;
+  if (cache.num_traced() == 0) return out;  // the file holds all of it already
+  // Another process may have saved entries meanwhile: keep them (they are the same values).
+  sensing::LoadRadarCacheFile(cache, world.radar_cache_key, world.radar_cache_file);
+  sensing::SaveRadarCacheFile(cache, world.radar_cache_key, world.radar_cache_file);
+  out.saved = true;
+  out.entries = cache.num_ready();
+  out.evicted = sensing::EvictCacheFiles(world.radar_cache_file.parent_path(),
+                                         world.disk_cache_max_bytes, world.radar_cache_file);
+  return out;
 }
 
 }  // namespace drnsim::mission

@@ -1,12 +1,12 @@
 #include "drnsim/sensing/radar_cache.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "drnsim/core/error.h"
 #include "drnsim/sensing/radar_noise.h"
@@ -39,7 +39,7 @@ int AxisHeadingOfAction(grid::Action a) {
 }
 
 RadarCache RadarCache::Build(const RadarModel& model, const grid::NavigationGrid& grid,
-                             int max_threads) {
+                             int max_threads, RadarCacheFill fill) {
   RadarCache cache;
   cache.model_ = &model;
   cache.grid_ = &grid;
@@ -49,34 +49,92 @@ RadarCache RadarCache::Build(const RadarModel& model, const grid::NavigationGrid
   const auto& free = grid.free_cells();
   for (size_t i = 0; i < free.size(); ++i)
     cache.slot_[static_cast<size_t>(free[i])] = static_cast<int32_t>(i);
-  const size_t n_entries = free.size() * kNumAxisHeadings;
-  cache.energy_j_.assign(n_entries * cache.matrix_size_, 0.0);
+  cache.num_entries_ = free.size() * kNumAxisHeadings;
+  // Not zeroed: an entry is written in full before its state says kReady, and untouched
+  // pages of a lazy cache cost no memory (docs/performance.md, "World build").
+  cache.energy_j_ = std::make_unique_for_overwrite<double[]>(
+      std::max<size_t>(1, cache.num_entries_ * cache.matrix_size_));
+  cache.state_ = std::make_unique<std::atomic<uint8_t>[]>(std::max<size_t>(1, cache.num_entries_));
+  cache.counts_ = std::make_unique<Counts>();
+  if (fill == RadarCacheFill::kEager) cache.TraceAll(max_threads);
+  return cache;
+}
 
-  tbb::enumerable_thread_specific<RadarScratch> scratch;
+void RadarCache::TraceAll(int max_threads) const {
   auto body = [&](const tbb::blocked_range<size_t>& range) {
-    RadarScratch& s = scratch.local();
-    for (size_t e = range.begin(); e != range.end(); ++e) {
-      const grid::CellId c = free[e / kNumAxisHeadings];
-      const int k = static_cast<int>(e % kNumAxisHeadings);
-      std::span<double> out(cache.energy_j_.data() + e * cache.matrix_size_, cache.matrix_size_);
-      model.Scan(grid.Centre_m(c), AxisHeadingDeg(k), s, out);
-    }
+    for (size_t e = range.begin(); e != range.end(); ++e) Ensure(e);
   };
-  const tbb::blocked_range<size_t> all(0, n_entries, 4);
+  const tbb::blocked_range<size_t> all(0, num_entries_, 4);
   if (max_threads > 0) {
     tbb::task_arena arena(max_threads);
     arena.execute([&] { tbb::parallel_for(all, body); });
   } else {
     tbb::parallel_for(all, body);
   }
-  return cache;
+}
+
+void RadarCache::Ensure(size_t e) const {
+  std::atomic<uint8_t>& state = state_[e];
+  uint8_t s = state.load(std::memory_order_acquire);
+  if (s == kReady) return;
+  uint8_t expected = kEmpty;
+  if (state.compare_exchange_strong(expected, kBusy, std::memory_order_acq_rel)) {
+    // This thread traces the entry. RadarModel::Scan uses no TBB, so a thread waiting below
+    // never holds up the one tracing (no task of the waiter can be stolen into this one).
+    thread_local RadarScratch scratch;  // sized on the thread's first entry, then reused
+    try {
+      const grid::CellId c = grid_->free_cells()[e / kNumAxisHeadings];
+      model_->Scan(grid_->Centre_m(c), AxisHeadingDeg(static_cast<int>(e % kNumAxisHeadings)),
+                   scratch, std::span<double>(data(e), matrix_size_));
+    } catch (...) {
+      state.store(kEmpty, std::memory_order_release);
+      state.notify_all();
+      throw;
+    }
+    counts_->traced.fetch_add(1, std::memory_order_relaxed);
+    state.store(kReady, std::memory_order_release);
+    state.notify_all();
+    return;
+  }
+  // Another thread traces or fills it: wait until it is there (or retry if that one failed).
+  for (;;) {
+    s = state.load(std::memory_order_acquire);
+    if (s == kReady) return;
+    if (s == kEmpty) return Ensure(e);
+    state.wait(s, std::memory_order_acquire);
+  }
+}
+
+std::span<const double> RadarCache::Entry(size_t e) const {
+  DRNSIM_DEMAND(e < num_entries_);
+  Ensure(e);
+  return {data(e), matrix_size_};
+}
+
+bool RadarCache::Fill(size_t e, std::span<const double> energy_j) const {
+  DRNSIM_DEMAND(e < num_entries_ && energy_j.size() == matrix_size_);
+  std::atomic<uint8_t>& state = state_[e];
+  uint8_t expected = kEmpty;
+  if (!state.compare_exchange_strong(expected, kBusy, std::memory_order_acq_rel)) return false;
+  std::copy(energy_j.begin(), energy_j.end(), data(e));
+  counts_->filled.fetch_add(1, std::memory_order_relaxed);
+  state.store(kReady, std::memory_order_release);
+  state.notify_all();
+  return true;
+}
+
+size_t RadarCache::num_ready() const {
+  size_t n = 0;
+  for (size_t e = 0; e < num_entries_; ++e) n += ready(e);
+  return n;
 }
 
 std::span<const double> RadarCache::Noiseless(grid::CellId c, int heading_index) const {
   DRNSIM_DEMAND(cached(c) && heading_index >= 0 && heading_index < kNumAxisHeadings);
   const size_t e = static_cast<size_t>(slot_[static_cast<size_t>(c)]) * kNumAxisHeadings +
                    static_cast<size_t>(heading_index);
-  return {energy_j_.data() + e * matrix_size_, matrix_size_};
+  Ensure(e);
+  return {data(e), matrix_size_};
 }
 
 void RadarCache::NoiselessScan(grid::CellId c, double heading_deg, RadarScratch& scratch,

@@ -2,8 +2,13 @@
 // on-demand headings, noisy scans), allocation-free hot paths, and the NPY writer.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <numeric>
+#include <random>
+#include <thread>
+#include <vector>
 
 #include "allocation_counter.h"
 #include "drnsim/core/npy.h"
@@ -72,6 +77,78 @@ TEST(RadarCache, IndependentOfThreadCount) {
       const auto a = one.Noiseless(c, k), b = many.Noiseless(c, k);
       ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin())) << c << " " << k;
     }
+}
+
+// A lazy cache traced by several threads, each reading every entry in its own random order
+// (so that threads race for the same entries), equals the eager cache byte for byte; entries
+// are traced once each, whoever comes first.
+TEST(RadarCache, LazyEqualsEagerForAnyThreadsAndOrder) {
+  const auto& grid = test::SmallRoom()->grid();
+  const RadarCache& eager = RoomCache();
+  const RadarCache lazy = RadarCache::Build(RoomModel(), grid, 0, RadarCacheFill::kLazy);
+  ASSERT_EQ(lazy.num_entries(), eager.num_entries());
+  EXPECT_EQ(lazy.num_ready(), 0u);
+  EXPECT_EQ(lazy.num_traced(), 0);
+  const size_t n = lazy.num_entries(), bytes = lazy.matrix_size() * sizeof(double);
+  std::vector<std::thread> threads;
+  for (unsigned t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      std::vector<size_t> order(n);
+      std::iota(order.begin(), order.end(), size_t{0});
+      std::shuffle(order.begin(), order.end(), std::mt19937(t));
+      for (size_t e : order) lazy.Entry(e);
+    });
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(lazy.num_ready(), n);
+  EXPECT_EQ(lazy.num_traced(), static_cast<int64_t>(n));  // each entry traced exactly once
+  for (size_t e = 0; e < n; ++e)
+    ASSERT_EQ(std::memcmp(lazy.Entry(e).data(), eager.Entry(e).data(), bytes), 0) << e;
+  // By cell and heading too.
+  for (grid::CellId c : grid.free_cells())
+    for (int k = 0; k < 4; ++k)
+      ASSERT_EQ(std::memcmp(lazy.Noiseless(c, k).data(), eager.Noiseless(c, k).data(), bytes), 0);
+  // Negative control: memcmp sees a one-bit difference in one entry.
+  std::vector<double> changed(eager.Entry(7).begin(), eager.Entry(7).end());
+  uint64_t bits;
+  std::memcpy(&bits, &changed[100], sizeof bits);
+  bits ^= 1;
+  std::memcpy(&changed[100], &bits, sizeof bits);
+  EXPECT_NE(std::memcmp(changed.data(), eager.Entry(7).data(), bytes), 0);
+}
+
+TEST(RadarCache, LazyTracesOnFirstUseOnlyAndFillKeepsTracedEntries) {
+  const auto& grid = test::SmallRoom()->grid();
+  const RadarCache lazy = RadarCache::Build(RoomModel(), grid, 1, RadarCacheFill::kLazy);
+  const grid::CellId c = grid.free_cells()[4];
+  EXPECT_FALSE(lazy.ready(4 * 4 + 2));
+  const auto m = lazy.Noiseless(c, 2);
+  EXPECT_TRUE(lazy.ready(4 * 4 + 2));
+  EXPECT_EQ(lazy.num_ready(), 1u);
+  EXPECT_TRUE(std::equal(m.begin(), m.end(), RoomCache().Noiseless(c, 2).begin()));
+  lazy.Noiseless(c, 2);
+  EXPECT_EQ(lazy.num_traced(), 1);
+  // Fill only fills entries not there: a traced entry keeps its values.
+  const std::vector<double> zeros(lazy.matrix_size(), 0.0);
+  EXPECT_FALSE(lazy.Fill(4 * 4 + 2, zeros));
+  EXPECT_TRUE(std::equal(m.begin(), m.end(), RoomCache().Noiseless(c, 2).begin()));
+  EXPECT_TRUE(lazy.Fill(0, zeros));
+  EXPECT_EQ(lazy.num_filled(), 1);
+  EXPECT_EQ(lazy.Entry(0)[0], 0.0);
+  EXPECT_EQ(lazy.num_traced(), 1);
+}
+
+TEST(RadarCache, LazyReadsOfTracedEntriesDoNotAllocate) {
+  const auto& grid = test::SmallRoom()->grid();
+  const RadarCache lazy = RadarCache::Build(RoomModel(), grid, 1, RadarCacheFill::kLazy);
+  lazy.Noiseless(grid.free_cells()[0], 0);  // sizes this thread's trace scratch
+  long n = 0;
+  {
+    drnsim::test::AllocationCounter counter;
+    lazy.Noiseless(grid.free_cells()[1], 1);  // traced now
+    lazy.Noiseless(grid.free_cells()[1], 1);  // read
+    n = counter.count();
+  }
+  EXPECT_EQ(n, 0);
 }
 
 TEST(RadarCache, OtherHeadingsAreTracedOnDemand) {

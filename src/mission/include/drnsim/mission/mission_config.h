@@ -15,6 +15,7 @@
 #include "drnsim/learning/q_learning.h"
 #include "drnsim/learning/reward.h"
 #include "drnsim/mapping/mapping_params.h"
+#include "drnsim/sensing/radar_cache.h"
 #include "drnsim/sensing/radio.h"
 
 namespace drnsim::mission {
@@ -63,6 +64,16 @@ inline constexpr double kMaxRadarRange_m = 100.0;
 /// above any host's cores, far below what the thread pool (TBB) cannot create.
 inline constexpr int kMaxThreads = 1024;
 
+/// When the world's radar cache is traced (docs/performance.md, "World build"): each entry on
+/// its first use, or all of them before the runs. Results never depend on it.
+inline constexpr params::Name<sensing::RadarCacheFill> kRadarCacheFillNames[] = {
+    {sensing::RadarCacheFill::kLazy, "lazy"},
+    {sensing::RadarCacheFill::kEager, "eager"},
+};
+
+/// Default bound of the on-disk cache folder (GiB; config key disk_cache_max_gib).
+inline constexpr double kDefaultDiskCacheMaxGib = 2.0;
+
 struct MissionConfig {
   std::string scene;   ///< the scene a config names (optional; the CLI argument wins)
   int mc_runs = 50;    ///< N_MC (docs/model.md §7)
@@ -71,6 +82,12 @@ struct MissionConfig {
   int uavs = 2;        ///< M: the first M starts of the scene
   uint64_t seed = 1;   ///< run r draws only from streams keyed by (seed, r, ...)
   int threads = 0;     ///< 0 = all cores, at most kMaxThreads (results do not depend on it)
+  /// How the world's radar cache fills, and whether `drnsim run` keeps it on disk across runs
+  /// (bounded by disk_cache_max_gib, least recently used files evicted). None of the three
+  /// changes a result, so config.yaml holds none of them (docs/performance.md, "World build").
+  sensing::RadarCacheFill radar_cache = sensing::RadarCacheFill::kLazy;
+  bool disk_cache = true;
+  double disk_cache_max_gib = kDefaultDiskCacheMaxGib;
   Mode mode = Mode::kGrid;
   /// Flight mode: write every n-th physics step of the last episode's trajectory (1 = the
   /// physics rate).

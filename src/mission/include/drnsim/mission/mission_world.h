@@ -6,9 +6,12 @@
 // FlightWorld flies in.
 #pragma once
 
+#include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "drnsim/grid/grid_model.h"
@@ -47,6 +50,33 @@ MissionWorldParams WorldParamsOf(const MissionConfig& config);
 /// and marks (a noiseless world also serves a noisy run: it holds the same radar cache).
 bool WorldServes(const MissionWorldParams& built, const MissionConfig& config);
 
+/// How a world is built: none of it changes what the world holds, only how fast it is there
+/// (docs/performance.md, "World build").
+struct WorldBuildOptions {
+  int threads = 0;  ///< 0 = all cores
+  /// Lazy: each radar cache entry is traced on its first use (by a run's step); eager: all
+  /// before BuildMissionWorld returns.
+  sensing::RadarCacheFill radar_cache = sensing::RadarCacheFill::kLazy;
+  /// Empty: no disk cache. Else the folder of the radar cache files (sensing/radar_cache_file.h):
+  /// BuildMissionWorld fills the radar cache from the file of its content key, and
+  /// SaveWorldCache writes back what the runs traced.
+  std::filesystem::path disk_cache_dir;
+  uint64_t disk_cache_max_bytes = uint64_t{2} << 30;  ///< bound of that folder (bytes)
+  /// Progress of each build step over a second on stderr, and a one-line summary of a build
+  /// over a second (docs/performance.md, "World build"). Off: silent (libraries, tests).
+  bool progress = false;
+};
+
+/// WorldBuildOptions of a config (threads, radar_cache, disk_cache_max_gib); the disk cache
+/// folder stays empty: only a command decides to use one (`drnsim run`: DefaultCacheDir()).
+WorldBuildOptions BuildOptionsOf(const MissionConfig& config);
+
+/// One timed step of a world build.
+struct WorldBuildStep {
+  std::string name;  ///< "traversability", "radar cache", …
+  double wall_s = 0;
+};
+
 struct MissionWorld {
   /// What the world was built from: MissionRun demands WorldServes(params, its config).
   MissionWorldParams params;
@@ -79,6 +109,17 @@ struct MissionWorld {
   std::vector<uint32_t> mark_offsets;
   std::vector<int32_t> cell_slot;  ///< CellId → index among free cells, or −1
   double build_s = 0;              ///< wall time to build the world
+  double build_cpu_s = 0;          ///< CPU time of the process (all threads) during the build
+  std::vector<WorldBuildStep> build_steps;  ///< the steps over 10 ms, in order
+  /// The radar cache on disk (grid mode with WorldBuildOptions::disk_cache_dir): the file of
+  /// its content key, the entries filled from it at the build, and why a file there was
+  /// refused (empty if none was, or none was found). Empty file: no disk cache.
+  std::filesystem::path radar_cache_file;
+  std::string radar_cache_key;
+  uint64_t disk_cache_max_bytes = 0;
+  size_t radar_cache_from_disk = 0;
+  size_t radar_cache_traced_in_build = 0;  ///< the rest is traced by the runs (lazy)
+  std::string radar_cache_file_problem;
 
   const grid::NavigationGrid& grid() const { return model->grid(); }
   std::span<const int32_t> NoiselessMarks(grid::CellId c, int heading) const {
@@ -107,14 +148,35 @@ void CheckSceneFitsConfig(const grid::GridModel& model, const MissionConfig& con
 using SensorFactory =
     std::function<std::unique_ptr<const sensing::ScanSensor>(const MissionWorld& world)>;
 
-/// Builds the world of `params` on `threads` threads (0 = all cores; results do not depend
-/// on it), measuring with the sensor of `make_sensor`.
+/// Builds the world of `params` as `options` say (results do not depend on them), measuring
+/// with the sensor of `make_sensor`.
+std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid::GridModel> model,
+                                                      const MissionWorldParams& params,
+                                                      const WorldBuildOptions& options,
+                                                      const SensorFactory& make_sensor = nullptr);
+/// The same with WorldBuildOptions{threads} (lazy radar cache, no disk cache, silent).
 std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid::GridModel> model,
                                                       const MissionWorldParams& params, int threads,
                                                       const SensorFactory& make_sensor = nullptr);
 
-/// CheckSceneFitsConfig, then the world of WorldParamsOf(config) on config.threads threads.
+/// What SaveWorldCache did.
+struct WorldCacheSave {
+  bool saved = false;  ///< a file was written
+  size_t entries = 0;  ///< entries it holds
+  int evicted = 0;     ///< older cache files deleted to keep the folder under its bound
+};
+/// Writes the world's radar cache to its disk cache file when the runs traced entries that
+/// the file lacks (first merging in what another process saved meanwhile), then evicts least
+/// recently used files beyond the bound. Nothing without a disk cache. Throws
+/// EnvironmentError when the OS refuses the write.
+WorldCacheSave SaveWorldCache(const MissionWorld& world);
+
+/// CheckSceneFitsConfig, then the world of WorldParamsOf(config) with BuildOptionsOf(config)
+/// (no disk cache) or `options`.
 std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid::GridModel> model,
                                                       const MissionConfig& config);
+std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid::GridModel> model,
+                                                      const MissionConfig& config,
+                                                      const WorldBuildOptions& options);
 
 }  // namespace drnsim::mission

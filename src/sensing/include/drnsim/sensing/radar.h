@@ -98,6 +98,10 @@ class RadarModel {
   int num_bins() const { return num_bins_; }
   /// num_beams × num_bins, the length of a matrix's energy_j.
   size_t matrix_size() const { return static_cast<size_t>(num_beams()) * num_bins_; }
+  /// ρ per MaterialId and the point scatterers: with the fan and the scene's triangles,
+  /// everything a scan depends on (the radar cache file's key, radar_cache_file.h).
+  const std::vector<double>& reflectivity_by_material() const { return reflectivity_; }
+  const std::vector<scene::PointScatterer>& scatterers() const { return scatterers_; }
 
   /// The noiseless range–angle matrix (J, over N_p pulses; row-major by beam, as
   /// RangeAngleMatrix) seen from `position_m` looking along `heading_deg` (counter-clockwise
