@@ -36,6 +36,14 @@
 
 namespace {
 
+// Every radar entry traced before the timed loops (docs/performance.md, "World build"): the
+// figures time missions, not the lazy cache's first traces.
+drnsim::mission::WorldBuildOptions EagerBuild(const drnsim::mission::MissionConfig& config) {
+  drnsim::mission::WorldBuildOptions o = drnsim::mission::BuildOptionsOf(config);
+  o.radar_cache = drnsim::sensing::RadarCacheFill::kEager;
+  return o;
+}
+
 using drnsim::bench::ThreadCpuSeconds;
 
 using namespace drnsim;
@@ -59,7 +67,8 @@ const MissionSetup& Mission(bool noise) {
     s->config = mission::LoadMissionConfig(
         "", {"uavs=2", "episodes=" + std::to_string(kEpisodes), "steps=150", "is_episodes=none",
              std::string("radar.noise=") + (noise ? "on" : "off")});
-    s->world = mission::BuildMissionWorld(grid::GridModel::Load("paper-single"), s->config);
+    s->world = mission::BuildMissionWorld(grid::GridModel::Load("paper-single"), s->config,
+                                          EagerBuild(s->config));
   }
   return *s;
 }
@@ -169,7 +178,8 @@ const MissionSetup& FlightMission(int m) {
         sc.spec.uavs.push_back(u);
       }
     }
-    s->world = mission::BuildMissionWorld(grid::GridModel::FromScene(std::move(sc)), s->config);
+    s->world = mission::BuildMissionWorld(grid::GridModel::FromScene(std::move(sc)), s->config,
+                                          EagerBuild(s->config));
   }
   return *s;
 }

@@ -18,6 +18,14 @@
 
 namespace {
 
+// Every radar entry traced before the timed loops (docs/performance.md, "World build"): the
+// figures time missions, not the lazy cache's first traces.
+drnsim::mission::WorldBuildOptions EagerBuild(const drnsim::mission::MissionConfig& config) {
+  drnsim::mission::WorldBuildOptions o = drnsim::mission::BuildOptionsOf(config);
+  o.radar_cache = drnsim::sensing::RadarCacheFill::kEager;
+  return o;
+}
+
 using namespace drnsim;
 
 constexpr int kUavs = 2;
@@ -39,7 +47,8 @@ const Setup& World(bool noise) {
         "", {"uavs=" + std::to_string(kUavs), "steps=" + std::to_string(kSteps),
              "episodes=" + std::to_string(kEpisodes), "is_episodes=none", "seed=1",
              std::string("radar.noise=") + (noise ? "on" : "off")});
-    s->world = mission::BuildMissionWorld(grid::GridModel::Load("paper-single"), s->config);
+    s->world = mission::BuildMissionWorld(grid::GridModel::Load("paper-single"), s->config,
+                                          EagerBuild(s->config));
   }
   return *s;
 }

@@ -1,4 +1,7 @@
 include(GoogleTest)
+# Every test that runs drnsim keeps its radar cache files (docs/performance.md, "World build")
+# in the build tree, never in the user's cache folder.
+set(DRNSIM_TEST_CACHE_ENV "DRNSIM_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache")
 # drnsim_add_test(NAME SOURCES ... DEPS ...): one GoogleTest binary, tests registered with CTest.
 function(drnsim_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
@@ -6,7 +9,7 @@ function(drnsim_add_test name)
   target_link_libraries(${name} PRIVATE ${T_DEPS} drnsim_test_support GTest::gtest_main GTest::gmock
                         drnsim_warnings)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TEST_PREFIX "${name}."
-                       DISCOVERY_TIMEOUT 60)
+                       DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${DRNSIM_TEST_CACHE_ENV}")
 endfunction()
 
 add_library(drnsim_test_support INTERFACE)

@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <ctime>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -22,6 +25,7 @@
 
 namespace drnsim::cli {
 namespace {
+namespace fs = std::filesystem;
 
 double ThreadCpuS() {
   timespec ts{};
@@ -92,8 +96,11 @@ void AddBenchCommand(CLI::App& app) {
 
     // 2. Radar on paper-single: traced scan vs the bare Embree rays of the same fan.
     note("world of the default mission (paper-single, radar cache)");
+    // Eager: every entry is traced before the timed loops, so they time reads, not tracing.
+    mission::WorldBuildOptions eager;
+    eager.radar_cache = sensing::RadarCacheFill::kEager;
     auto world = mission::BuildMissionWorld(grid::GridModel::Load("paper-single"),
-                                            mission::LoadMissionConfig("", {}));
+                                            mission::LoadMissionConfig("", {}), eager);
     const auto& g = world->grid();
     const grid::CellId cell = world->model->uav_starts()[0].cell;
     sensing::RadarScratch scratch;
@@ -209,12 +216,39 @@ void AddBenchCommand(CLI::App& app) {
                std::string("radar.noise=") + (noise ? "on" : "off")});
       std::shared_ptr<const mission::MissionWorld> w = world;
       if (!noise)
-        w = mission::BuildMissionWorld(world->model, c);  // noiseless scans are precomputed
+        w = mission::BuildMissionWorld(world->model, c, eager);  // noiseless scans precomputed
       int run = 0;
       double m_s = SecondsPerCall([&] { mission::RunMission(*w, c, run++); }, min_s * 2);
       const double steps = double(c.episodes) * c.steps * c.uavs;
       out.push_back({noise ? "mission_uav_steps_per_s_noisy" : "mission_uav_steps_per_s_noiseless",
                      steps / m_s, "UAV-steps/s", noise ? 50000.0 : 1000000.0, "target", false});
+    }
+
+    // 6. End to end, the user's command (docs/performance.md, "World build"): willowgarage,
+    // M = 8, 3 episodes, 1 Monte Carlo run: scene load, world build (lazy radar cache), the
+    // run, the cache saved (not the result files); cold (an empty disk cache) and warm (the cache
+    // the cold one saved). Wall time, once each (a repetition would not be cold).
+    {
+      note("end to end: willowgarage, M = 8, 3 episodes, 1 run (cold and warm disk cache)");
+      const fs::path dir = fs::temp_directory_path() /
+                           fmt::format("drnsim-bench-cache-{}", static_cast<long>(::getpid()));
+      fs::remove_all(dir);
+      mission::MissionConfig c =
+          mission::LoadMissionConfig("", {"uavs=8", "episodes=3", "mc_runs=1", "threads=2"});
+      auto end_to_end = [&] {
+        const auto t0 = std::chrono::steady_clock::now();
+        mission::WorldBuildOptions o = mission::BuildOptionsOf(c);
+        o.disk_cache_dir = dir;
+        auto w = mission::BuildMissionWorld(grid::GridModel::Load("willowgarage"), c, o);
+        mission::RunMission(*w, c, 0);  // one run: one thread, as RunMonteCarlo gives it
+        mission::SaveWorldCache(*w);
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      };
+      const double cold_s = end_to_end();
+      const double warm_s = end_to_end();
+      fs::remove_all(dir);
+      out.push_back({"end_to_end_willowgarage_m8_cold", cold_s, "s wall", 10, "target", true});
+      out.push_back({"end_to_end_willowgarage_m8_warm", warm_s, "s wall", 3, "target", true});
     }
 
     nlohmann::json j = nlohmann::json::array();
@@ -241,7 +275,9 @@ void AddBenchCommand(CLI::App& app) {
                  e["unit"].get<std::string>(), e["reference"].get<double>(),
                  e["ratio"].get<double>(), e["reference_is"].get<std::string>(),
                  e["meets_reference"].get<bool>() ? "" : "  (not met)");
-    fmt::print("CPU time per call, median of 3 repetitions, one thread.\n");
+    fmt::print(
+        "CPU time per call, median of 3 repetitions, one thread (end_to_end: wall time "
+        "of one call).\n");
   });
 }
 

@@ -133,9 +133,10 @@ void AddRunCommand(CLI::App& app) {
     SaveCache(*world);
     experiment::WriteMonteCarloOutputs(out, *world, config, mc, scene);
     fmt::print("{}", experiment::SrTable(mc, config));
-    fmt::print("mean k_hat {:.2f}; {}; {} UAV-steps in {:.2f} s ({:.0f} UAV-steps/s); results in {}\n",
-               mc.sr.mean_khat, experiment::WorldBuildLine(*world), mc.uav_steps, mc.wall_s,
-               mc.wall_s > 0 ? double(mc.uav_steps) / mc.wall_s : 0.0, out);
+    fmt::print(
+        "mean k_hat {:.2f}; {}; {} UAV-steps in {:.2f} s ({:.0f} UAV-steps/s); results in {}\n",
+        mc.sr.mean_khat, experiment::WorldBuildLine(*world), mc.uav_steps, mc.wall_s,
+        mc.wall_s > 0 ? double(mc.uav_steps) / mc.wall_s : 0.0, out);
   });
 }
 

@@ -215,8 +215,7 @@ std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid
   steps.Run("collision world",
             [&] { w->collision = std::make_unique<physics::CollisionWorld>(model->soup()); });
   steps.Run("traversability", [&] {
-    w->traversability =
-        std::make_unique<grid::Traversability>(g, *w->collision, spec.uav_radius_m);
+    w->traversability = std::make_unique<grid::Traversability>(g, *w->collision, spec.uav_radius_m);
   });
   if (params.mode == Mode::kFlight)
     steps.Run("flight building", [&] {
@@ -270,8 +269,9 @@ std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid
     w->sensor = std::make_unique<sensing::RadarSensor>(*w->radar_model, w->radar_cache.get());
   DRNSIM_DEMAND(w->sensor != nullptr);
   w->scan_geometry = w->sensor->geometry();
-  steps.Run("LOS cache",
-            [&] { w->los = std::make_unique<sensing::LosCache>(sensing::LosCache::Build(*model)); });
+  steps.Run("LOS cache", [&] {
+    w->los = std::make_unique<sensing::LosCache>(sensing::LosCache::Build(*model));
+  });
   w->links = std::make_unique<sensing::LinkTracer>(*model);
   for (const auto& t : model->targets())
     w->radio.push_back(sensing::ComputeRadioConstants(spec.radio, g.cell_m(), t.power_dbm));
@@ -286,33 +286,35 @@ std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid
   w->cell_slot.assign(static_cast<size_t>(g.num_cells()), -1);
   for (size_t i = 0; i < g.free_cells().size(); ++i)
     w->cell_slot[static_cast<size_t>(g.free_cells()[i])] = static_cast<int32_t>(i);
-  if (grid_mode && !params.radar_noise) steps.Run("noiseless scans and marks", [&] {
-    // The noiseless measurement is a pure function of the pose (ScanSensor::Measure), so its
-    // scan at every lattice pose is measured once here.
-    w->noiseless_scans.resize(g.free_cells().size() * 4);
-    const auto state = w->sensor->NewState();
-    for (size_t i = 0; i < g.free_cells().size(); ++i)
-      for (int h = 0; h < 4; ++h) {
-        w->sensor->Measure(sensing::SensorPose::Lattice(g, g.free_cells()[i], h), nullptr, *state);
-        w->noiseless_scans[i * 4 + static_cast<size_t>(h)] = state->scan;
-      }
-    // Their belief marks: the map update of grid mode's noiseless step, cached.
-    mapping::OccupancyBelief scratch(g, w->scan_geometry, w->mapping);
-    std::array<grid::Action, 4> action_of_heading{};
-    for (int a = 0; a < grid::kNumActions; ++a)
-      action_of_heading[static_cast<size_t>(sensing::AxisHeadingOfAction(
-          static_cast<grid::Action>(a)))] = static_cast<grid::Action>(a);
-    std::vector<int32_t> marks;
-    w->mark_offsets.assign(1, 0);
-    for (size_t i = 0; i < g.free_cells().size(); ++i)
-      for (int h = 0; h < 4; ++h) {
-        scratch.MarkScan(w->footprints->heading(action_of_heading[static_cast<size_t>(h)]),
-                         g.free_cells()[i], w->noiseless_scans[i * 4 + static_cast<size_t>(h)],
-                         marks);
-        w->noiseless_marks.insert(w->noiseless_marks.end(), marks.begin(), marks.end());
-        w->mark_offsets.push_back(static_cast<uint32_t>(w->noiseless_marks.size()));
-      }
-  });
+  if (grid_mode && !params.radar_noise)
+    steps.Run("noiseless scans and marks", [&] {
+      // The noiseless measurement is a pure function of the pose (ScanSensor::Measure), so its
+      // scan at every lattice pose is measured once here.
+      w->noiseless_scans.resize(g.free_cells().size() * 4);
+      const auto state = w->sensor->NewState();
+      for (size_t i = 0; i < g.free_cells().size(); ++i)
+        for (int h = 0; h < 4; ++h) {
+          w->sensor->Measure(sensing::SensorPose::Lattice(g, g.free_cells()[i], h), nullptr,
+                             *state);
+          w->noiseless_scans[i * 4 + static_cast<size_t>(h)] = state->scan;
+        }
+      // Their belief marks: the map update of grid mode's noiseless step, cached.
+      mapping::OccupancyBelief scratch(g, w->scan_geometry, w->mapping);
+      std::array<grid::Action, 4> action_of_heading{};
+      for (int a = 0; a < grid::kNumActions; ++a)
+        action_of_heading[static_cast<size_t>(sensing::AxisHeadingOfAction(
+            static_cast<grid::Action>(a)))] = static_cast<grid::Action>(a);
+      std::vector<int32_t> marks;
+      w->mark_offsets.assign(1, 0);
+      for (size_t i = 0; i < g.free_cells().size(); ++i)
+        for (int h = 0; h < 4; ++h) {
+          scratch.MarkScan(w->footprints->heading(action_of_heading[static_cast<size_t>(h)]),
+                           g.free_cells()[i], w->noiseless_scans[i * 4 + static_cast<size_t>(h)],
+                           marks);
+          w->noiseless_marks.insert(w->noiseless_marks.end(), marks.begin(), marks.end());
+          w->mark_offsets.push_back(static_cast<uint32_t>(w->noiseless_marks.size()));
+        }
+    });
   w->build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   w->build_cpu_s = ProcessCpuS() - cpu0;
   steps.Summary(*w);

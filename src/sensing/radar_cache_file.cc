@@ -287,9 +287,9 @@ void SaveRadarCacheFile(const RadarCache& cache, const std::string& key, const f
   std::memcpy(header.data() + 64, &ready, 8);
   // A name no other process or thread uses: pid, a counter and a random word.
   static std::atomic<uint64_t> counter{0};
-  const fs::path tmp =
-      path.string() + ".tmp." + std::to_string(::getpid()) + "." +
-      std::to_string(counter.fetch_add(1)) + "." + std::to_string(std::random_device{}());
+  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid()) + "." +
+                       std::to_string(counter.fetch_add(1)) + "." +
+                       std::to_string(std::random_device{}());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) ThrowEnvironmentError(tmp.string(), errno);
   ContentHash h;

@@ -41,7 +41,15 @@ using Json = nlohmann::ordered_json;
 
 const std::vector<std::string>& TimingKeys() {
   static const std::vector<std::string> keys{
-      "wall_s", "cpu_s", "world_build_s", "uav_steps_per_s", "uav_steps_per_cpu_s", "runs_resumed"};
+      "wall_s",
+      "cpu_s",
+      "world_build_s",
+      "uav_steps_per_s",
+      "uav_steps_per_cpu_s",
+      "runs_resumed",
+      "world_build_wall_s",
+      "world_build_cpu_s",
+      "radar_cache"};  // how a shared world's lazy cache filled depends on the order of units
   return keys;
 }
 

@@ -17,4 +17,5 @@ target_link_libraries(cli_mutation_test PRIVATE drnsim::core fmt::fmt drnsim_tes
 target_compile_definitions(cli_mutation_test PRIVATE DRNSIM_EXE="$<TARGET_FILE:drnsim>")
 add_dependencies(cli_mutation_test drnsim)
 add_test(NAME cli_mutation_test COMMAND cli_mutation_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_property(TEST cli_mutation_test APPEND PROPERTY ENVIRONMENT "${DRNSIM_TEST_CACHE_ENV}")
 set_tests_properties(cli_mutation_test PROPERTIES LABELS "mutation" TIMEOUT 900 PROCESSORS 2)

@@ -18,6 +18,7 @@
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 struct Result {
   int exit_code = -1;
@@ -245,6 +246,43 @@ TEST(Cli, RunWritesEveryOutput) {
   // sr.csv: a header and one row per episode.
   std::string csv = Slurp(dir + "/out/sr.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
+}
+
+// docs/performance.md, "World build": the last line reports the build and the radar cache; a
+// second run reads the entries the first traced from the disk cache ($DRNSIM_CACHE_DIR) and
+// traces none; --no-cache neither reads nor writes it. The results are the same.
+TEST(Cli, RunKeepsTheRadarCacheOnDisk) {
+  std::string dir = drnsim::test::TempDir();
+  WriteText(dir + "/room.yaml", kRoomScene);
+  const std::string env = "DRNSIM_CACHE_DIR=" + dir + "/cache ";
+  const std::string args =
+      " run " + dir + "/room.yaml --mc 2 --set episodes=3 --set steps=20 --out ";
+  Result a = RunShell(env + DRNSIM_EXE + args + dir + "/a --quiet");
+  ASSERT_EQ(a.exit_code, 0) << a.out;
+  EXPECT_THAT(a.out, HasSubstr("world built in "));
+  EXPECT_THAT(a.out, HasSubstr("during the runs), 0 from disk)"));
+  int files = 0;
+  for (const auto& f : std::filesystem::directory_iterator(dir + "/cache"))
+    files += f.path().extension() == ".drc";
+  EXPECT_EQ(files, 1);
+  Result b = RunShell(env + DRNSIM_EXE + args + dir + "/b --quiet");
+  ASSERT_EQ(b.exit_code, 0) << b.out;
+  EXPECT_THAT(b.out, HasSubstr("radar cache 0 of "));
+  auto ja = nlohmann::json::parse(Slurp(dir + "/a/summary.json"));
+  auto jb = nlohmann::json::parse(Slurp(dir + "/b/summary.json"));
+  EXPECT_EQ(ja["sr_by_episode"], jb["sr_by_episode"]);
+  EXPECT_GT(ja["radar_cache"]["traced"].get<int>(), 0);
+  EXPECT_EQ(jb["radar_cache"]["traced"].get<int>(), 0);
+  EXPECT_EQ(jb["radar_cache"]["from_disk"], ja["radar_cache"]["ready"]);
+  EXPECT_GE(jb["world_build_cpu_s"].get<double>(), 0.0);
+  EXPECT_EQ(jb["world_build_wall_s"], jb["world_build_s"]);
+  Result c = RunShell(env + DRNSIM_EXE + args + dir + "/c --quiet --no-cache");
+  ASSERT_EQ(c.exit_code, 0) << c.out;
+  EXPECT_THAT(c.out, Not(HasSubstr("from disk")));
+  auto jc = nlohmann::json::parse(Slurp(dir + "/c/summary.json"));
+  EXPECT_EQ(jc["sr_by_episode"], ja["sr_by_episode"]);
+  EXPECT_GT(jc["radar_cache"]["traced"].get<int>(), 0);
+  EXPECT_EQ(jc["radar_cache"]["file"], "");
 }
 
 // A run started with a relative scene path can be viewed and resumed from another folder:

@@ -86,8 +86,9 @@ void ExpectSameResults(const std::string& ref, const std::string& dir) {
     if (name == "summary.json" || name == "experiment.json") {
       auto ja = nlohmann::json::parse(v), jb = nlohmann::json::parse(rb[k]);
       for (auto* j : {&ja, &jb}) {
-        for (const char* t : {"wall_s", "cpu_s", "world_build_s", "uav_steps_per_s",
-                              "uav_steps_per_cpu_s", "runs_resumed"})
+        for (const char* t :
+             {"wall_s", "cpu_s", "world_build_s", "uav_steps_per_s", "uav_steps_per_cpu_s",
+              "runs_resumed", "world_build_wall_s", "world_build_cpu_s", "radar_cache"})
           j->erase(t);
         if (j->contains("curves"))
           for (auto& c : (*j)["curves"])

@@ -14,6 +14,7 @@ foreach(step prefix run unknown env relocated consumer)
            COMMAND ${CMAKE_COMMAND} -DSTEP=${step} ${_args}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
   set_tests_properties(install.${step} PROPERTIES LABELS install TIMEOUT 300)
+  set_property(TEST install.${step} APPEND PROPERTY ENVIRONMENT "${DRNSIM_TEST_CACHE_ENV}")
   if(step STREQUAL "prefix")
     set_tests_properties(install.${step} PROPERTIES FIXTURES_SETUP drnsim_install_prefix)
   elseif(step STREQUAL "run")

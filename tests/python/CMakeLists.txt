@@ -34,7 +34,7 @@ if(_py_run)
              COMMAND ${DRNSIM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(python.${t} PROPERTIES ENVIRONMENT "${_py_env}" TIMEOUT 300
+    set_tests_properties(python.${t} PROPERTIES ENVIRONMENT "${_py_env};${DRNSIM_TEST_CACHE_ENV}" TIMEOUT 300
                          LABELS python)
   endforeach()
   # The Q-learner test trains 2 + 6 runs of 100 episodes in Python and runs the CLI twice.

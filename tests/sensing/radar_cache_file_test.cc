@@ -49,8 +49,8 @@ struct TempDir {
 bool SameEntries(const RadarCache& a, const RadarCache& b) {
   for (size_t e = 0; e < a.num_entries(); ++e)
     if (a.ready(e) != b.ready(e) ||
-        (a.ready(e) && std::memcmp(a.Entry(e).data(), b.Entry(e).data(),
-                                   a.matrix_size() * sizeof(double)) != 0))
+        (a.ready(e) &&
+         std::memcmp(a.Entry(e).data(), b.Entry(e).data(), a.matrix_size() * sizeof(double)) != 0))
       return false;
   return true;
 }
@@ -123,8 +123,8 @@ TEST(RadarCacheFile, KeyChangesWithEveryInput) {
   p.tx_power_dbm += 1;
   const RadarModel louder(std::make_shared<const RadarFan>(p), model.rays(),
                           ReflectivityByMaterial(model.spec(), model.soup()));
-  EXPECT_NE(RadarCacheKey(model.soup(), RadarCache::Build(louder, model.grid(), 1,
-                                                          RadarCacheFill::kLazy)),
+  EXPECT_NE(RadarCacheKey(model.soup(),
+                          RadarCache::Build(louder, model.grid(), 1, RadarCacheFill::kLazy)),
             key);
   // One reflectivity.
   std::vector<double> rho = ReflectivityByMaterial(model.spec(), model.soup());
@@ -210,7 +210,9 @@ TEST(RadarCacheFile, ConcurrentWritersNeverTearTheFile) {
     ++loads;
     valid += load.valid;
     EXPECT_TRUE(load.valid) << load.problem;
-    if (load.valid) EXPECT_TRUE(load.filled == half.num_ready() || load.filled == c.num_entries());
+    if (load.valid) {
+      EXPECT_TRUE(load.filled == half.num_ready() || load.filled == c.num_entries());
+    }
     running = false;
     for (size_t w = 0; w < writers.size(); ++w)
       if (status[w] == -1) {
@@ -239,7 +241,7 @@ TEST(RadarCacheFile, EvictionDeletesLeastRecentlyUsedFirst) {
     fs::last_write_time(files.back(), now - std::chrono::hours(10 - i));  // 0 is the oldest
   }
   std::ofstream(dir.path / "unrelated.txt") << std::string(5000, 'y');  // never touched
-  EXPECT_EQ(EvictCacheFiles(dir.path, 4000, files[0]), 0);  // under the bound
+  EXPECT_EQ(EvictCacheFiles(dir.path, 4000, files[0]), 0);              // under the bound
   // Over the bound: the oldest goes first, but never the file to keep.
   EXPECT_EQ(EvictCacheFiles(dir.path, 2500, files[0]), 2);
   EXPECT_TRUE(fs::exists(files[0]));
@@ -263,9 +265,12 @@ TEST(RadarCacheFile, DefaultFolder) {
   ::unsetenv("XDG_CACHE_HOME");
   EXPECT_EQ(DefaultCacheDir(), fs::path("/h/.cache/drnsim"));
   const char* names[3] = {"DRNSIM_CACHE_DIR", "XDG_CACHE_HOME", "HOME"};
-  for (int i = 0; i < 3; ++i)
-    if (saved[i]) ::setenv(names[i], keep[i].c_str(), 1);
-    else ::unsetenv(names[i]);
+  for (int i = 0; i < 3; ++i) {
+    if (saved[i])
+      ::setenv(names[i], keep[i].c_str(), 1);
+    else
+      ::unsetenv(names[i]);
+  }
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ foreach(mode reference threads2 ranks2 ranks3 kill-reference kill-rank1 kill-ran
            COMMAND bash ${_sweep_mpi_script} ${mode} $<TARGET_FILE:drnsim> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny.yaml ${_sweep_mpi_work}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(sweep_mpi.${mode} PROPERTIES TIMEOUT 120 ENVIRONMENT "${_sweep_mpi_env}")
+  set_tests_properties(sweep_mpi.${mode} PROPERTIES TIMEOUT 120 ENVIRONMENT "${_sweep_mpi_env};${DRNSIM_TEST_CACHE_ENV}")
   if(mode STREQUAL "reference")
     set_tests_properties(sweep_mpi.${mode} PROPERTIES FIXTURES_SETUP sweep_mpi_reference)
   elseif(mode MATCHES "^(threads2|ranks2|ranks3)$")

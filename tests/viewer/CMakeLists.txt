@@ -13,7 +13,8 @@ set(_page ${DRNSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/page_test.mjs)
 set(_page_args --drnsim $<TARGET_FILE:drnsim> --work ${CMAKE_CURRENT_BINARY_DIR}/page
                --chromium ${DRNSIM_CHROMIUM} --web ${PROJECT_SOURCE_DIR}/src/viewer/web)
 add_test(NAME viewer_page_fixture COMMAND ${_page} fixture ${_page_args})
-set_tests_properties(viewer_page_fixture PROPERTIES FIXTURES_SETUP viewer_small_run TIMEOUT 120)
+set_tests_properties(viewer_page_fixture PROPERTIES FIXTURES_SETUP viewer_small_run TIMEOUT 120
+                     ENVIRONMENT "${DRNSIM_TEST_CACHE_ENV}")
 foreach(case grid flight errors)
   add_test(NAME viewer_page_${case} COMMAND ${_page} ${case} ${_page_args})
   set_tests_properties(viewer_page_${case} PROPERTIES FIXTURES_REQUIRED viewer_small_run
