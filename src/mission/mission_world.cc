@@ -85,9 +85,10 @@ class BuildSteps {
     if (!progress_ || w.build_s < 1.0) return;
     std::string parts;
     for (const auto& st : steps_)
-      parts += fmt::format("{}{} {:.1f} s", parts.empty() ? "" : ", ", st.name, st.wall_s);
-    std::fprintf(stderr, "drnsim: world built in %.1f s (%.1f s CPU; %s)\n", w.build_s,
-                 w.build_cpu_s, parts.c_str());
+      if (st.wall_s >= 0.05)  // the steps worth naming
+        parts += fmt::format("{}{} {:.1f} s", parts.empty() ? "" : ", ", st.name, st.wall_s);
+    std::fprintf(stderr, "drnsim: world built in %.1f s (%.1f s CPU%s%s)\n", w.build_s,
+                 w.build_cpu_s, parts.empty() ? "" : "; ", parts.c_str());
   }
 
  private:

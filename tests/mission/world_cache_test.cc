@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -122,6 +123,31 @@ TEST(WorldCache, ADamagedFileIsIgnoredAndRewritten) {
   EXPECT_TRUE(third->radar_cache_file_problem.empty());
   EXPECT_EQ(third->radar_cache_from_disk, second->radar_cache->num_ready());
   fs::remove_all(dir);
+}
+
+// Progress (docs/performance.md, "World build"): off, a build prints nothing; on, with stderr
+// not a terminal (a test's), a build over a second ends with one summary line naming its steps.
+TEST(WorldCache, ProgressIsOneSummaryLineOffATerminalAndNothingWhenOff) {
+  const MissionConfig c = Config();
+  WorldBuildOptions o = BuildOptionsOf(c);
+  o.radar_cache = sensing::RadarCacheFill::kEager;  // paper-single's eager build takes seconds
+  testing::internal::CaptureStderr();
+  const auto quiet = BuildMissionWorld(Model(), c, o);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  o.progress = true;
+  testing::internal::CaptureStderr();
+  const auto loud = BuildMissionWorld(Model(), c, o);
+  const std::string err = testing::internal::GetCapturedStderr();
+  ASSERT_GT(loud->build_s, 1.0) << "the summary is for builds over a second";
+  EXPECT_EQ(err.rfind("drnsim: world built in ", 0), 0u) << err;
+  EXPECT_NE(err.find("radar cache "), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_EQ(err.find('\r'), std::string::npos) << "no refreshed line off a terminal";
+  EXPECT_GT(loud->build_cpu_s, 0.5);
+  ASSERT_FALSE(loud->build_steps.empty());
+  double steps_s = 0;
+  for (const auto& s : loud->build_steps) steps_s += s.wall_s;
+  EXPECT_LE(steps_s, loud->build_s);
 }
 
 }  // namespace
