@@ -189,16 +189,25 @@ RadarCacheLoad LoadRadarCacheFile(const RadarCache& cache, const std::string& ke
                                   const fs::path& path) {
   RadarCacheLoad out;
   std::error_code ec;
-  const auto size = fs::file_size(path, ec);
-  if (ec || !fs::is_regular_file(path, ec)) return out;
+  if (!fs::is_regular_file(path, ec)) return out;
+  // The size of the file opened, not of the name: another process may rename a new file over
+  // the name meanwhile, and this one stays whole and readable.
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return out;
   out.found = true;
+  const auto end = in.tellg();
+  if (end < 0) {
+    out.problem = "could not be read";
+    return out;
+  }
+  const size_t size = static_cast<size_t>(end);
+  in.seekg(0);
   const size_t n = cache.num_entries(), m = cache.matrix_size();
   if (size < kHeaderBytes + Pad8(n) + kChecksumBytes) {
     out.problem = "shorter than its header (truncated)";
     return out;
   }
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes(static_cast<size_t>(size), '\0');
+  std::string bytes(size, '\0');
   if (!in.read(bytes.data(), static_cast<std::streamsize>(size))) {
     out.problem = "could not be read";
     return out;
