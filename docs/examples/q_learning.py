@@ -12,7 +12,10 @@ It is the algorithm of drnsim's own IL and CC learners (docs/learning.md), writt
 - a move the geometry blocks (observation["action_mask"][a] == 0) costs the obstacle penalty
   (-1) for (s, a) with s' = s and the UAV picks again among its open moves in the same step;
 - a move refused because another UAV holds the cell (infos[agent]["moved"] is False) makes no
-  update; with `arrival: hover` the arriving UAV's last update bootstraps 0;
+  update and the UAV stays: an env step's actions are given, so the learner cannot select again
+  after a refusal, which is the CLI's `held_cell: stay` (the CLI's default, `reselect`, does;
+  docs/model.md §5.5), so the CLI runs it is compared with set `held_cell: stay`; with
+  `arrival: hover` the arriving UAV's last update bootstraps 0;
 - episodes run their K steps (terminate_on_success=False), as the CLI's do; Q-tables persist
   across the episodes of a run; every run starts from zero tables.
 
@@ -237,7 +240,7 @@ def main(argv=None):
     p.add_argument("--learner-seed", type=int, default=0, help="NumPy streams (rng=numpy)")
     args = p.parse_args(argv)
     settings = dict(episodes=args.episodes, steps=args.steps, cooperation=args.cooperation,
-                    seed=args.seed)
+                    seed=args.seed, held_cell="stay")
     scene = drnsim.load_scene(args.scene)
     env = drnsim.ParallelEnv(scene, terminate_on_success=False,
                              observation_keys=("cell", "action_mask"), **settings)

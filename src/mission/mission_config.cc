@@ -81,6 +81,8 @@ constexpr int64_t kMaxEpisodeUavSteps = 1'000'000;    // uavs × steps
 
 const char* ToString(Mode m) { return params::NameOf(kModeNames, m); }
 const char* ToString(Arrival a) { return params::NameOf(kArrivalNames, a); }
+const char* ToString(HeldCell h) { return params::NameOf(kHeldCellNames, h); }
+const char* ToString(FoundTargetUpdate u) { return params::NameOf(kFoundTargetUpdateNames, u); }
 const char* ToString(Assignment a) { return params::NameOf(kAssignmentNames, a); }
 const char* ToString(IsEpisodes e) { return params::NameOf(kIsEpisodesNames, e); }
 
@@ -136,6 +138,10 @@ std::vector<params::Field> Fields(MissionConfig& c) {
           .Doc("`continue` (literal eq. 25: success when all UAVs at once see SNR ≥ ζ) or "
                "`hover` (a UAV at SNR ≥ ζ hovers; success when the last arrives) "
                "([§5](model.md#s5-arrival))"),
+      Enum("held_cell", c.held_cell, kHeldCellNames)
+          .Doc("a move refused because another UAV holds the cell or was granted it: `reselect` "
+               "(the UAV selects again, ε-greedily, among its open moves, no penalty) or `stay` "
+               "(the literal rule) **[choice]** ([§5](model.md#s5-conflicts))"),
       Enum("detection_reward", c.detection_reward, sensing::kDetectionRewardModeNames)
           .Doc("r_d normalised in dB **[choice]**, or `linear` "
                "([§3](model.md#s3-detection-reward))"),
@@ -153,6 +159,10 @@ std::vector<params::Field> Fields(MissionConfig& c) {
           .Expect("0 (K/2) or a step number")
           .Allowed("0 (= K/2) or a step")
           .Doc("the last step that may be an assignment instant; 0 = K/2"),
+      Enum("found_target_update", c.found_target_update, kFoundTargetUpdateNames)
+          .Doc("several targets: the Q update of a UAV whose assigned target was found in the "
+               "step, `terminal` (that task's episode ended) or `bootstrap` (eq. 8) **[choice]** "
+               "([§6](model.md#s6-tasks))"),
   });
   append(params::Prefixed("mab.", learning::Fields(c.mab)));
   append({

@@ -363,9 +363,12 @@ struct MissionRun::Impl {
   }
 
   // 2. Simultaneous moves; a move into a cell another UAV holds is refused without a penalty
-  //    (docs/model.md §5, grid/move_resolution.h). Flight mode then flies the UAVs there.
-  void Move() {
+  //    (docs/model.md §5.5, grid/move_resolution.h); with `held_cell: reselect` and the UAVs'
+  //    own learners the refused UAV then selects again among its open moves. Flight mode then
+  //    flies the UAVs there.
+  void Move(bool own_learners) {
     grid::ResolveMoves(current, desired, moves);
+    if (own_learners && config.held_cell == HeldCell::kReselect) ReselectRefused();
     for (int i = 0; i < M; ++i) {
       auto& u = uavs[static_cast<size_t>(i)];
       const size_t si = static_cast<size_t>(i);
@@ -384,6 +387,55 @@ struct MissionRun::Impl {
     flight->Fly(flight_cells, {&result, artifacts, last, e, k});
     for (int i = 0; i < M; ++i)
       uavs[static_cast<size_t>(i)].cell = flight_cells[static_cast<size_t>(i)];
+  }
+
+  // Whether `cell` is held by a UAV other than i at the start of the step, or is where another
+  // UAV ends it as the moves stand (granted cells; a refused UAV ends on its held cell).
+  bool TakenByOther(int i, CellId cell) const {
+    for (int j = 0; j < M; ++j)
+      if (j != i &&
+          (current[static_cast<size_t>(j)] == cell || moves.cells[static_cast<size_t>(j)] == cell))
+        return true;
+    return false;
+  }
+
+  // `held_cell: reselect` (docs/model.md §5.5): each refused UAV, in index order, selects again
+  // by its policy (ε-greedy on its Q row, the same ε, its own exploration stream, as after a
+  // blocked move, §5.4, but without the −1) among its open moves: not blocked by geometry and
+  // not into a cell taken by another UAV (TakenByOther); the new move is granted at once. With
+  // no open move it stays (still refused). One pass is the fixed point, so no iteration is
+  // needed (the bound is this one pass over the M UAVs): a re-selected move enters a cell that
+  // nobody holds and nobody was granted, so it refuses no granted move and is not refused by a
+  // second ResolveMoves; cells only become taken during the pass, never free (held cells stay
+  // held, rule 1), so a UAV that found no open move would find none later either.
+  void ReselectRefused() {
+    const double epsilon = learning::Epsilon(eps, e, k);
+    for (int i = 0; i < M; ++i) {
+      const size_t si = static_cast<size_t>(i);
+      if (!moves.refused(si)) continue;
+      auto& u = uavs[si];
+      learning::ActionMask open = 0;
+      for (int b = 0; b < grid::kNumActions; ++b) {
+        const auto move = static_cast<Action>(b);
+        if (world.traversability->IsBlocked(u.cell, move)) continue;
+        if (TakenByOther(i, g.Neighbour(u.cell, move))) continue;
+        open |= learning::ActionBit(b);
+      }
+      const int a = learning::EpsilonGreedyAction(q.table(i), assignment.task(i), u.cell, open,
+                                                  epsilon, u.explore);
+      if (a == learning::kNoAction) continue;  // no open move: it stays, refused
+      action[si] = a;
+      desired[si] = g.Neighbour(u.cell, static_cast<Action>(a));
+      moves.cells[si] = desired[si];
+      moves.outcomes[si] = grid::MoveOutcome::kMoved;
+    }
+    // The claim above, checked: distinct end cells, no swaps (move_resolution.cc's rule 3).
+    for (int i = 0; i < M; ++i)
+      for (int j = 0; j < i; ++j) {
+        const size_t si = static_cast<size_t>(i), sj = static_cast<size_t>(j);
+        DRNSIM_DEMAND(moves.cells[si] != moves.cells[sj]);
+        DRNSIM_DEMAND(!(moves.cells[si] == current[sj] && moves.cells[sj] == current[si]));
+      }
   }
 
   // 3. Sensing and rewards (eqs. 9–13): the RSSI of every unfound target, then per UAV its radar
@@ -431,7 +483,12 @@ struct MissionRun::Impl {
       const int target = assignment.task(i);
       keys[si] = learning::RowKey{target, prev[si]};  // the row this step updates
       if (u.hovering || action[si] == learning::kNoAction) continue;
-      const bool terminal = !multi && config.arrival == Arrival::kHover && arrived[si] != 0;
+      // Terminal: one target, a UAV that starts hovering (§5.7); several, a UAV whose assigned
+      // target was found in this step: that task's episode ended (§6.1, found_target_update).
+      const bool terminal = multi ? config.found_target_update == FoundTargetUpdate::kTerminal &&
+                                        target != assignment.unassigned() &&
+                                        found[static_cast<size_t>(target)] == 2
+                                  : config.arrival == Arrival::kHover && arrived[si] != 0;
       if (terminal)
         learning::QLearningTerminalUpdate(q.table(i), config.q, target, prev[si], action[si],
                                           reward[si]);
@@ -548,7 +605,7 @@ void MissionRun::Step() {
   ++m.k;
   m.AssignTasks();                              // 0.
   m.LearnedActions();                           // 1.
-  m.Move();                                     // 2.
+  m.Move(/*own_learners=*/true);                // 2.
   m.SenseAndReward(/*outside_actions=*/false);  // 3.
   m.Learn();                                    // 4.
   m.SuccessAndIs();                             // 5.
@@ -564,7 +621,7 @@ void MissionRun::Step(std::span<const int> actions) {
   m.OutsideActions(actions);  // validates before anything changes
   ++m.k;
   m.AssignTasks();                             // 0.
-  m.Move();                                    // 2.
+  m.Move(/*own_learners=*/false);              // 2. (no re-selection: the actions are given)
   m.SenseAndReward(/*outside_actions=*/true);  // 3. (no learning: 4. is the outside learner's)
   m.SuccessAndIs();                            // 5.
 }
@@ -580,6 +637,7 @@ int MissionRun::khat() const {
   return impl_->e > 0 ? impl_->result.khat[static_cast<size_t>(impl_->e - 1)] : -1;
 }
 const RunResult& MissionRun::result() const { return impl_->result; }
+learning::TeamQTables& MissionRun::q_tables() { return impl_->q; }
 RunResult MissionRun::TakeResult() { return std::move(impl_->result); }
 
 grid::CellId MissionRun::cell(int uav) const { return impl_->Uav(uav).cell; }

@@ -19,7 +19,9 @@ import drnsim
 import q_learning
 
 MC, EPISODES, STEPS = 6, 100, 150
-SETTINGS = dict(episodes=EPISODES, steps=STEPS, seed=1)
+# The env's actions are given, so its learner cannot re-select after a refused move: the CLI's
+# `held_cell: stay` (docs/model.md §5.5).
+SETTINGS = dict(episodes=EPISODES, steps=STEPS, seed=1, held_cell="stay")
 
 
 def cli_khat(out):

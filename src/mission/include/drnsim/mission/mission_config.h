@@ -25,6 +25,20 @@ enum class Arrival {
   kHover,     ///< a UAV at SNR ≥ ζ hovers (terminal); success = step the last one arrives
 };
 
+/// What a UAV does when its chosen move is refused because another UAV holds the cell or was
+/// granted it (docs/model.md §5.5).
+enum class HeldCell {
+  kReselect,  ///< selects again, by the same policy, among its open moves (no penalty)
+  kStay,      ///< stays (the literal rule: the move is refused, nothing else)
+};
+
+/// The Q update of a UAV whose assigned target has just been found (several targets,
+/// docs/model.md §6.1).
+enum class FoundTargetUpdate {
+  kTerminal,   ///< that task's episode ended: Q ← Q + α(r − Q)
+  kBootstrap,  ///< eq. 8 as for any step, bootstrapping on max_a Q(s′, a) of the task
+};
+
 /// How UAVs move and sense (docs/flight.md): on the grid (cached sensing at cell centres and
 /// axis headings) or as Bullet rigid bodies sensing at their true poses.
 enum class Mode { kGrid, kFlight };
@@ -39,6 +53,14 @@ enum class IsEpisodes { kFirstTwoAndLast, kAll, kNone };
 inline constexpr params::Name<Arrival> kArrivalNames[] = {
     {Arrival::kContinue, "continue"},
     {Arrival::kHover, "hover"},
+};
+inline constexpr params::Name<HeldCell> kHeldCellNames[] = {
+    {HeldCell::kReselect, "reselect"},
+    {HeldCell::kStay, "stay"},
+};
+inline constexpr params::Name<FoundTargetUpdate> kFoundTargetUpdateNames[] = {
+    {FoundTargetUpdate::kTerminal, "terminal"},
+    {FoundTargetUpdate::kBootstrap, "bootstrap"},
 };
 inline constexpr params::Name<Mode> kModeNames[] = {
     {Mode::kGrid, "grid"},
@@ -80,6 +102,7 @@ struct MissionConfig {
   learning::QLearningParams q;    ///< α = 0.99, γ = 0.9 (docs/model.md §5)
   learning::RewardParams reward;  ///< η = 1, ξ1 = ξ2 = 0.3
   Arrival arrival = Arrival::kContinue;
+  HeldCell held_cell = HeldCell::kReselect;  ///< a move refused by another UAV (§5.5)
   sensing::DetectionRewardMode detection_reward = sensing::DetectionRewardMode::kDb;
 
   double radar_range_m = 7.5;  ///< RR = c·T_f/2: 7.5 m (T_f = 50 ns) or 3.75 m (25 ns)
@@ -97,6 +120,8 @@ struct MissionConfig {
   int assign_every = 20;    ///< steps between assignment instants (k = 1, 21, 41, …)
   int assign_until = 0;     ///< last step that may be an instant; 0 = K/2
   learning::UcbParams mab;  ///< mab.play, mab.persist, mab.tau, mab.exploration
+  /// The update of a UAV whose target was found in the step (§6.1).
+  FoundTargetUpdate found_target_update = FoundTargetUpdate::kTerminal;
 
   /// The last step that may be an assignment instant.
   int AssignUntil() const { return assign_until > 0 ? assign_until : steps / 2; }
@@ -125,6 +150,8 @@ std::string MissionConfigYaml(const MissionConfig& c, const std::string& scene);
 
 const char* ToString(Arrival a);
 const char* ToString(Mode m);
+const char* ToString(HeldCell h);
+const char* ToString(FoundTargetUpdate u);
 const char* ToString(IsEpisodes e);
 const char* ToString(Assignment a);
 

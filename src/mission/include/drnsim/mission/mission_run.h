@@ -8,13 +8,15 @@
 //   1. actions: ε-greedy from the Q-tables (a blocked move costs −1 and the UAV selects again
 //      among the open moves), or the outside learner's actions (a blocked move: the UAV stays
 //      and its reward is the obstacle penalty);
-//   2. moves: simultaneous, a move into a cell another UAV holds is refused (grid mode:
-//      instantaneous; flight mode: the UAVs fly to the chosen cell centres as rigid bodies,
-//      FlightStepper, flight_stepper.h);
+//   2. moves: simultaneous, a move into a cell another UAV holds (or was granted) is refused;
+//      with `held_cell: reselect` (default) and own learners the refused UAV selects again
+//      among its open moves (grid mode: instantaneous; flight mode: the UAVs fly to the chosen
+//      cell centres as rigid bodies, FlightStepper, flight_stepper.h);
 //   3. sensing: RSSI of every unfound target, a radar scan and a belief update per UAV (grid
 //      mode: cached at the cell centre and axis heading; flight mode: traced at the true pose);
 //      rewards eqs. 9–13;
-//   4. learning (own learners only): Q updates in UAV index order, then cooperation;
+//   4. learning (own learners only): Q updates in UAV index order (terminal for a UAV that
+//      starts hovering, or whose target was just found), then cooperation;
 //   5. success (eqs. 24–25) and IS (eqs. 27–28) when recorded.
 // A run's randomness comes only from streams keyed by (seed, run, uav, purpose), so the result
 // depends on nothing but (world, config, run).
@@ -60,6 +62,9 @@ class MissionRun {
   int khat() const;
   const RunResult& result() const;
   RunResult TakeResult();
+  /// The team's Q-tables, writable: a test sets entries between steps to put the learners in a
+  /// known state (a DC scheme's exchange and write tracking do not see such writes).
+  learning::TeamQTables& q_tables();
 
   // What each UAV sees and earns after the last step (the Python environment's observations).
   grid::CellId cell(int uav) const;
