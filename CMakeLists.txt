@@ -31,6 +31,8 @@ find_package(CLI11 2 CONFIG REQUIRED)
 find_package(TBB 2021 CONFIG REQUIRED)
 find_package(embree 3 CONFIG REQUIRED)
 find_package(assimp 5.2 CONFIG REQUIRED)
+# Gazebo SDF worlds (geometry.sdf_world, docs/scene-format.md): Debian's libsdformat-dev.
+find_package(sdformat12 REQUIRED)
 find_package(octomap CONFIG REQUIRED)
 find_package(Bullet MODULE REQUIRED)
 find_package(PNG 1.6 REQUIRED)

@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
-  libembree-dev libbullet-dev liboctomap-dev libassimp-dev libeigen3-dev
+  libembree-dev libbullet-dev liboctomap-dev libassimp-dev libsdformat-dev libeigen3-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libtbb-dev
   nlohmann-json3-dev libpng-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -25,6 +25,38 @@ int BlockedMovesBetweenFreeCells(const grid::GridModel& m) {
   return t.NumBlockedBetweenFreeCells();
 }
 
+// Per mesh: the unit and up axis applied and why; the import's warnings (docs/scene-format.md,
+// "Up axis and units"). Kept apart from the rest of `scene info` on purpose.
+nlohmann::json ImportReportJson(const scene::GeometryReport& r) {
+  nlohmann::json meshes = nlohmann::json::array();
+  for (const auto& mi : r.meshes)
+    meshes.push_back({{"file", mi.path},
+                      {"key", mi.key},
+                      {"triangles", mi.triangles},
+                      {"unit_m", mi.unit_m},
+                      {"unit_source", mi.unit_why},
+                      {"up_axis", std::string(1, mi.up_axis)},
+                      {"up_axis_source", mi.up_why},
+                      {"up_axis_key", mi.up_axis_key},
+                      {"bounds_min_m", Vec(mi.bounds.min)},
+                      {"bounds_max_m", Vec(mi.bounds.max)}});
+  return {{"meshes", meshes},
+          {"sdf_world", {{"triangles", r.sdf_triangles}, {"primitives", r.sdf_primitives}}},
+          {"warnings", r.warnings}};
+}
+
+void PrintImportReport(const scene::GeometryReport& r) {
+  for (const auto& mi : r.meshes) {
+    fmt::print("mesh        {} ({} triangles; {})\n", mi.path, mi.triangles, mi.key);
+    fmt::print("  unit      {:g} m per file unit, from {}\n", mi.unit_m, mi.unit_why);
+    fmt::print("  up axis   {} up, from {}\n", mi.up_axis, mi.up_why);
+  }
+  if (r.sdf_triangles > 0)
+    fmt::print("sdf world   {} triangles ({} primitive shapes tessellated)\n", r.sdf_triangles,
+               r.sdf_primitives);
+  for (const auto& w : r.warnings) fmt::print("warning     {}\n", w);
+}
+
 nlohmann::json SceneInfoJson(const grid::GridModel& m) {
   const auto& soup = m.soup();
   const auto& g = m.grid();
@@ -70,6 +102,7 @@ nlohmann::json SceneInfoJson(const grid::GridModel& m) {
                             {"position_m", Vec(t.position_m)},
                             {"power_dbm", t.power_dbm}});
   }
+  j["import"] = ImportReportJson(m.scene().report);
   j["drnsim_version"] = Version();
   return j;
 }
@@ -80,6 +113,7 @@ void PrintSceneInfo(const grid::GridModel& m) {
   fmt::print("scene       {} ({})\n", m.spec().name, m.spec().file);
   fmt::print("triangles   {} ({} vertices, materials: {})\n", m.soup().num_triangles(),
              m.soup().num_vertices(), fmt::join(m.soup().material_names, ", "));
+  PrintImportReport(m.scene().report);
   fmt::print("bounds      [{:.3f}, {:.3f}, {:.3f}] .. [{:.3f}, {:.3f}, {:.3f}] m\n", b.min.x(),
              b.min.y(), b.min.z(), b.max.x(), b.max.y(), b.max.z());
   fmt::print("extent      {:.3f} x {:.3f} x {:.3f} m\n", b.extent().x(), b.extent().y(),

@@ -1,8 +1,10 @@
 # scene: scene files (strict YAML) → SceneSpec; assimp import and plan extrusion → TriangleSoup.
 drnsim_add_module(scene
   SOURCES triangle_soup.cc scene_spec.cc flight_params.cc scene_file.cc mesh_import.cc plan_extrude.cc mesh_export.cc
+          geometry_report.cc sdf_import.cc
   DEPS drnsim::core Eigen3::Eigen  # Eigen/Core in the headers
-  PRIVATE_DEPS assimp::assimp fmt::fmt)
+  # sdformat12: SDF worlds (sdf_import.cc only; no public header includes it).
+  PRIVATE_DEPS assimp::assimp fmt::fmt sdformat12::sdformat12)
 
 # Where built-in scene names resolve by default (scene::DataDirs, docs/scene-format.md "Built-in
 # scenes"): the same scene code links one of two one-function libraries. The build tree's

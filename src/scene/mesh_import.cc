@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "drnsim/core/error.h"
 #include "drnsim/core/io.h"
@@ -22,10 +23,95 @@ namespace {
 // Formats whose assimp importer rotates the file's own up axis into assimp's y-up convention
 // (COLLADA <up_axis>, glTF and FBX are y-up by definition). For every other format assimp
 // passes coordinates through, and drnsim reads them as z-up, the robotics convention.
+std::string LowerExtension(const std::string& path);
+
 bool ImporterOutputsYUp(const std::string& path) {
+  const std::string ext = LowerExtension(path);
+  return ext == ".dae" || ext == ".gltf" || ext == ".glb" || ext == ".fbx";
+}
+
+// A COLLADA file's own <unit meter="..."> and <up_axis> (its <asset>, at the top of the file),
+// for the report only: assimp applies them through the root node's transform but keeps no
+// record of them (assimp 5.2 sets no metadata for either).
+struct ColladaAsset {
+  std::string unit_meter;  // the attribute's text, "" when absent
+  std::string up_axis;     // "X_UP", "Y_UP", "Z_UP", "" when absent
+};
+
+ColladaAsset ReadColladaAsset(const std::string& path) {
+  ColladaAsset a;
+  std::ifstream in(path, std::ios::binary);
+  std::string head(64 * 1024, '\0');  // <asset> comes first in a COLLADA document
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  const size_t asset_end = head.find("</asset>");
+  if (asset_end != std::string::npos) head.resize(asset_end);
+  if (size_t u = head.find("<unit"); u != std::string::npos) {
+    const size_t close = head.find('>', u);
+    const std::string tag = head.substr(u, close == std::string::npos ? 256 : close - u);
+    if (size_t m = tag.find("meter="); m != std::string::npos && m + 7 < tag.size()) {
+      const char quote = tag[m + 6];
+      const size_t end = tag.find(quote, m + 7);
+      if (end != std::string::npos) a.unit_meter = tag.substr(m + 7, end - m - 7);
+    }
+  }
+  if (size_t u = head.find("<up_axis>"); u != std::string::npos) {
+    const size_t end = head.find("</up_axis>", u);
+    if (end != std::string::npos) {
+      a.up_axis = head.substr(u + 9, end - u - 9);
+      a.up_axis.erase(0, a.up_axis.find_first_not_of(" \t\r\n"));
+      a.up_axis.erase(a.up_axis.find_last_not_of(" \t\r\n") + 1);
+    }
+  }
+  return a;
+}
+
+std::string LowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-  return ext == ".dae" || ext == ".gltf" || ext == ".glb" || ext == ".fbx";
+  return ext;
+}
+
+// The report's unit and up axis of one mesh and why (docs/scene-format.md, "Up axis and
+// units"); `file_unit_m` is the unit assimp applied (COLLADA: the root node's scale).
+void DescribeUnitsAndAxis(const MeshSource& mesh, double file_unit_m, bool treat_as_y_up,
+                          MeshImportInfo& info) {
+  const std::string ext = LowerExtension(mesh.path);
+  ColladaAsset asset;
+  if (ext == ".dae") asset = ReadColladaAsset(mesh.path);
+  info.unit_m = file_unit_m * mesh.unit_scale;
+  if (ext == ".dae")
+    info.unit_why = asset.unit_meter.empty()
+                        ? "the file: COLLADA without <unit> (1 m per unit by the COLLADA spec)"
+                        : fmt::format("the file: COLLADA <unit meter=\"{}\">", asset.unit_meter);
+  else
+    info.unit_why = fmt::format("the default: {} files carry no unit (1 m per unit)",
+                                ext.empty() ? std::string("such") : ext.substr(1));
+  if (mesh.unit_scale != 1.0)
+    info.unit_why += fmt::format(", times unit_scale {}", mesh.unit_scale);
+
+  const std::string key = mesh.up_axis_key.empty() ? "up_axis" : mesh.up_axis_key;
+  if (mesh.up_axis != UpAxis::kAuto) {
+    info.up_axis = mesh.up_axis == UpAxis::kY ? 'y' : 'z';
+    info.up_why =
+        fmt::format("the scene: {}: {} (the file's metadata, if any, ignored)", key, info.up_axis);
+    return;
+  }
+  if (ext == ".dae") {
+    // assimp rotates X_UP and Z_UP into its y-up output; the file's axis is the one read.
+    info.up_axis = asset.up_axis == "Z_UP" ? 'z' : asset.up_axis == "X_UP" ? 'x' : 'y';
+    info.up_why = asset.up_axis.empty()
+                      ? "the file: COLLADA without <up_axis> (Y_UP by the COLLADA spec)"
+                      : fmt::format("the file: COLLADA <up_axis>{}</up_axis>", asset.up_axis);
+  } else if (treat_as_y_up) {
+    info.up_axis = 'y';
+    info.up_why = fmt::format("the format: {} is y-up by definition", ext.substr(1));
+  } else {
+    info.up_axis = 'z';
+    info.up_why = fmt::format(
+        "the default: z up for {} files (the robotics convention; set {} for a y-up file)",
+        ext.empty() ? std::string("such") : ext.substr(1), key);
+  }
 }
 
 Eigen::Matrix4d ToEigen(const aiMatrix4x4& m) {
@@ -131,7 +217,7 @@ struct Walker {
 
 }  // namespace
 
-size_t ImportMesh(const MeshSource& mesh, TriangleSoup& soup) {
+size_t ImportMesh(const MeshSource& mesh, TriangleSoup& soup, MeshImportInfo* info) {
   const std::string key = mesh.ref.key.empty() ? "file" : mesh.ref.key;
   // The mesh itself as every file drnsim reads: a regular file under the cap (a symlink loop,
   // a device or a folder is the input's fault, named with the key).
@@ -162,6 +248,7 @@ size_t ImportMesh(const MeshSource& mesh, TriangleSoup& soup) {
   // The file's unit: COLLADA's <unit meter> is assimp's scale of the root node (with the
   // up-axis rotation), FBX's is the metadata UnitScaleFactor. A unit that is not a positive
   // finite number mirrors, collapses or blows up the building.
+  double file_unit_m = 1.0;
   {
     const Eigen::Matrix4d root = ToEigen(ai->mRootNode->mTransformation);
     const double det = root.topLeftCorner<3, 3>().determinant();
@@ -171,6 +258,7 @@ size_t ImportMesh(const MeshSource& mesh, TriangleSoup& soup) {
                                   "<unit meter>) has determinant {}",
                                   mesh.path, det),
                       "a positive, finite unit (metres per file unit)");
+    file_unit_m = std::cbrt(det);
     double unit = 1.0;
     float unit_f = 1.0f;
     if (ai->mMetaData && (ai->mMetaData->Get("UnitScaleFactor", unit) ||
@@ -192,6 +280,7 @@ size_t ImportMesh(const MeshSource& mesh, TriangleSoup& soup) {
   Eigen::Matrix4d scale = Eigen::Matrix4d::Identity();
   scale.topLeftCorner<3, 3>() *= mesh.unit_scale;
 
+  const size_t first_vertex = soup.vertices.size();
   Walker w{ai, mesh.transform * scale * axis, &soup, soup.InternMaterial(mesh.material), &mesh,
            key};
   w.Visit(ai->mRootNode, Eigen::Matrix4d::Identity());
@@ -199,6 +288,16 @@ size_t ImportMesh(const MeshSource& mesh, TriangleSoup& soup) {
     ThrowInputError(mesh.ref.file, mesh.ref.line, key,
                     fmt::format("'{}' with no non-degenerate triangles", mesh.path),
                     "a mesh with at least one triangle");
+  if (info) {
+    info->path = mesh.path;
+    info->key = key;
+    info->up_axis_key = mesh.up_axis_key.empty() ? "up_axis" : mesh.up_axis_key;
+    info->triangles = w.added;
+    info->bounds = Aabb{};
+    for (size_t v = first_vertex; v < soup.vertices.size(); ++v)
+      info->bounds.Extend(soup.vertices[v].cast<double>());
+    DescribeUnitsAndAxis(mesh, file_unit_m, treat_as_y_up, *info);
+  }
   return w.added;
 }
 

@@ -19,6 +19,7 @@
 #include "drnsim/core/yaml_reader.h"
 #include "drnsim/scene/mesh_import.h"
 #include "drnsim/scene/plan_extrude.h"
+#include "drnsim/scene/sdf_import.h"
 
 namespace drnsim::scene {
 namespace fs = std::filesystem;
@@ -110,8 +111,22 @@ Eigen::Matrix4d ParseTransform(YamlMap t) {
   t.ExpectOnly({"translation_m", "rotation_deg", "scale"});
   auto tr = Coordinates<3>(t, "translation_m", std::array<double, 3>{0, 0, 0});
   auto rot = t.GetVector<3>("rotation_deg", std::array<double, 3>{0, 0, 0});
-  double scale = t.GetDouble("scale", 1.0);
-  if (!(scale > 0)) t.Fail("scale", fmt::format("{}", scale), "a positive number");
+  // scale: one factor, or one per axis [sx, sy, sz] (docs/scene-format.md), applied first.
+  double scale = 1.0;
+  std::optional<Eigen::Vector3d> axis_scale;
+  if (t.Has("scale") && t.node()["scale"].IsSequence()) {
+    auto s = t.GetVector<3>("scale");
+    for (double v : s)
+      if (!(v > 0 && v <= kMaxCoordinate_m))
+        t.Fail("scale", fmt::format("{}", v),
+               "a positive number or a list [sx, sy, sz] of positive numbers");
+    axis_scale = Eigen::Vector3d(s[0], s[1], s[2]);
+  } else {
+    scale = t.GetDouble("scale", 1.0);
+    if (!(scale > 0))
+      t.Fail("scale", fmt::format("{}", scale),
+             "a positive number or a list [sx, sy, sz] of positive numbers");
+  }
   t.Finish();
   constexpr double kDeg = M_PI / 180.0;
   // Extrinsic x, then y, then z rotation (roll, pitch, yaw).
@@ -120,9 +135,20 @@ Eigen::Matrix4d ParseTransform(YamlMap t) {
                        Eigen::AngleAxisd(rot[0] * kDeg, Eigen::Vector3d::UnitX()))
                           .toRotationMatrix();
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m.topLeftCorner<3, 3>() = r * scale;
+  if (axis_scale)
+    m.topLeftCorner<3, 3>() = r * axis_scale->asDiagonal();
+  else
+    m.topLeftCorner<3, 3>() = r * scale;  // as before per-axis scales: results unchanged
   m.topRightCorner<3, 1>() = Eigen::Vector3d(tr[0], tr[1], tr[2]);
   return m;
+}
+
+UpAxis ParseUpAxis(YamlMap& m, const std::string& key) {
+  std::string up = m.GetString(key, "auto");
+  if (up == "auto") return UpAxis::kAuto;
+  if (up == "y" || up == "Y") return UpAxis::kY;
+  if (up == "z" || up == "Z") return UpAxis::kZ;
+  m.Fail(key, fmt::format("'{}'", up), "one of: auto, y, z");
 }
 
 MeshSource ParseMesh(YamlMap m, const std::string& base_dir) {
@@ -131,20 +157,63 @@ MeshSource ParseMesh(YamlMap m, const std::string& base_dir) {
   mesh.ref = RefOf(m, "file");
   mesh.path = Resolve(base_dir, m.GetString("file"));
   mesh.unit_scale = Positive(m, "unit_scale", 1.0, "a positive number (metres per file unit)");
-  std::string up = m.GetString("up_axis", "auto");
-  if (up == "auto") {
-    mesh.up_axis = UpAxis::kAuto;
-  } else if (up == "y" || up == "Y") {
-    mesh.up_axis = UpAxis::kY;
-  } else if (up == "z" || up == "Z") {
-    mesh.up_axis = UpAxis::kZ;
-  } else {
-    m.Fail("up_axis", fmt::format("'{}'", up), "one of: auto, y, z");
-  }
+  mesh.up_axis = ParseUpAxis(m, "up_axis");
+  mesh.up_axis_key = m.KeyPath("up_axis");
   if (m.Has("transform")) mesh.transform = ParseTransform(m.GetMap("transform"));
   mesh.material = m.GetString("material", "default");
   m.Finish();
   return mesh;
+}
+
+// A list of strings (model paths).
+std::vector<std::string> StringList(YamlMap& m, const std::string& key, size_t max) {
+  std::vector<std::string> out;
+  if (!m.Has(key)) return out;
+  const YAML::Node n = m.node()[key];
+  if (!n.IsSequence()) m.Fail(key, DescribeNode(n), "a list of folder paths");
+  if (n.size() > max)
+    m.Fail(key, fmt::format("a list of {} entries", n.size()), fmt::format("at most {}", max));
+  for (const auto& e : n) {
+    if (!e.IsScalar() || e.Scalar().empty())
+      m.Fail(key, DescribeNode(e), "a list of folder paths (strings)");
+    out.push_back(e.Scalar());
+  }
+  return out;
+}
+
+// geometry.sdf_world and its keys (docs/scene-format.md, "geometry.sdf_world").
+SdfWorldSource ParseSdfWorld(YamlMap& geo, const std::string& base_dir) {
+  SdfWorldSource w;
+  w.ref = RefOf(geo, "sdf_world");
+  w.path = Resolve(base_dir, geo.GetString("sdf_world"));
+  CheckReadableFile(w.path, kMaxPlanFileBytes, ByOf(w.ref));
+  for (const auto& d : StringList(geo, "model_paths", 64)) {
+    const std::string dir = Resolve(base_dir, d);
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+      geo.Fail("model_paths", fmt::format("'{}' (not a folder)", dir),
+               "folders that hold Gazebo models (DIR/NAME/model.config)");
+    w.model_paths.push_back(dir);
+  }
+  const std::string src = geo.GetString("geometry_source", "collision");
+  if (src == "collision")
+    w.geometry_source = SdfGeometrySource::kCollision;
+  else if (src == "visual")
+    w.geometry_source = SdfGeometrySource::kVisual;
+  else
+    geo.Fail("geometry_source", fmt::format("'{}'", src), "one of: collision, visual");
+  for (auto& r : BoundedList(geo, "materials_by_name", kMaxMaterials)) {
+    r.ExpectOnly({"pattern", "material"});
+    SdfMaterialRule rule;
+    rule.ref = RefOf(r, "pattern");
+    rule.pattern = r.GetString("pattern");
+    rule.material = r.GetString("material");
+    if (rule.pattern.empty()) r.Fail("pattern", "''", "a glob on model::link names");
+    r.Finish();
+    w.materials_by_name.push_back(rule);
+  }
+  w.mesh_up_axis = ParseUpAxis(geo, "sdf_mesh_up_axis");
+  return w;
 }
 
 PlanSource ParsePlan(YamlMap m, const std::string& base_dir, double grid_cell_m) {
@@ -292,15 +361,26 @@ SceneSpec ParseSceneString(const std::string& yaml, const std::string& file,
 
   {
     YamlMap geo = root.GetMap("geometry");
-    geo.ExpectOnly({"meshes", "plans"});
+    geo.ExpectOnly({"meshes", "plans", "sdf_world", "model_paths", "geometry_source",
+                    "materials_by_name", "sdf_mesh_up_axis"});
     for (auto& m : BoundedList(geo, "meshes", kMaxGeometrySources))
       spec.meshes.push_back(ParseMesh(m, base_dir));
     for (auto& p : BoundedList(geo, "plans", kMaxGeometrySources - spec.meshes.size()))
       spec.plans.push_back(ParsePlan(p, base_dir, spec.grid.cell_m));
-    if (spec.meshes.empty() && spec.plans.empty())
+    if (geo.Has("sdf_world")) {
+      spec.sdf_world = ParseSdfWorld(geo, base_dir);
+    } else {
+      for (const char* k :
+           {"model_paths", "geometry_source", "materials_by_name", "sdf_mesh_up_axis"})
+        if (geo.Has(k))
+          geo.Fail(k, "a setting without geometry.sdf_world",
+                   "geometry.sdf_world, the SDF world it applies to");
+    }
+    if (spec.meshes.empty() && spec.plans.empty() && !spec.sdf_world)
       ThrowInputError(file, root.Has("geometry") ? root.LineOf("geometry") : 0, "geometry",
-                      "no meshes and no plans",
-                      "at least one entry in geometry.meshes or geometry.plans");
+                      "no meshes, no plans and no sdf_world",
+                      "at least one entry in geometry.meshes or geometry.plans, or "
+                      "geometry.sdf_world");
     geo.Finish();
   }
 
@@ -384,10 +464,36 @@ SceneSpec ParseSceneFile(const std::string& path) {
   return ParseSceneString(text, path, base);
 }
 
-TriangleSoup BuildGeometry(const SceneSpec& spec) {
+TriangleSoup BuildGeometry(const SceneSpec& spec, GeometryReport* report_out) {
   TriangleSoup soup;
+  GeometryReport report;
   soup.InternMaterial("default");
-  for (const auto& mesh : spec.meshes) ImportMesh(mesh, soup);
+  for (const auto& mesh : spec.meshes) {
+    MeshImportInfo info;
+    ImportMesh(mesh, soup, &info);
+    // docs/scene-format.md, "Up axis and units": a building read on its side.
+    if (std::string w = SideViewWarning(fmt::format("mesh '{}'", mesh.path), info.bounds,
+                                        spec.grid.cell_m, info.up_axis_key);
+        !w.empty())
+      report.warnings.push_back(std::move(w));
+    report.meshes.push_back(std::move(info));
+  }
+  if (spec.sdf_world) {
+    const size_t first_mesh = report.meshes.size();
+    const size_t first_vertex = soup.vertices.size();
+    ImportSdfWorld(*spec.sdf_world, soup, report);
+    // The world as a whole (its furniture may well be taller than wide), when it has meshes:
+    // the up axis only matters for them.
+    if (report.meshes.size() > first_mesh) {
+      Aabb b;
+      for (size_t v = first_vertex; v < soup.vertices.size(); ++v)
+        b.Extend(soup.vertices[v].cast<double>());
+      if (std::string w = SideViewWarning(fmt::format("the SDF world '{}'", spec.sdf_world->path),
+                                          b, spec.grid.cell_m, "geometry.sdf_mesh_up_axis");
+          !w.empty())
+        report.warnings.push_back(std::move(w));
+    }
+  }
   for (const auto& plan : spec.plans) {
     PlanRaster raster = plan.kind == PlanSource::Kind::kAscii
                             ? ParseAsciiPlan(plan.ascii, plan.cell_m, plan.origin_m, plan.ref)
@@ -408,6 +514,8 @@ TriangleSoup BuildGeometry(const SceneSpec& spec) {
     ThrowInputError(spec.file, 0, "geometry", "no triangles after import",
                     "meshes or plans that contain geometry");
   soup.CheckInvariants();
+  for (const auto& w : report.warnings) fmt::print(stderr, "drnsim: warning: {}\n", w);
+  if (report_out) *report_out = std::move(report);
   return soup;
 }
 
@@ -505,7 +613,7 @@ std::string SceneReference(const std::string& path_or_name, const std::string& b
 Scene LoadScene(const std::string& path_or_name) {
   Scene scene;
   scene.spec = ParseSceneFile(ResolveScenePath(path_or_name));
-  scene.soup = BuildGeometry(scene.spec);
+  scene.soup = BuildGeometry(scene.spec, &scene.report);
   return scene;
 }
 

@@ -2,6 +2,7 @@
 // dropped (docs/scene-format.md, "meshes").
 #pragma once
 
+#include "drnsim/scene/geometry_report.h"
 #include "drnsim/scene/scene_spec.h"
 #include "drnsim/scene/triangle_soup.h"
 
@@ -13,6 +14,7 @@ namespace drnsim::scene {
 /// kMaxMeshFileBytes (core/io.h), when the file's unit is not positive and finite, or when a
 /// vertex, in metres in the scene, is not finite or farther than kMaxCoordinate_m from the
 /// origin.
-size_t ImportMesh(const MeshSource& mesh, TriangleSoup& soup);
+/// `info`, when given, receives the unit and up axis applied and why (geometry_report.h).
+size_t ImportMesh(const MeshSource& mesh, TriangleSoup& soup, MeshImportInfo* info = nullptr);
 
 }  // namespace drnsim::scene

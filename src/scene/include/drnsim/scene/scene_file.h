@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "drnsim/scene/geometry_report.h"
 #include "drnsim/scene/scene_spec.h"
 #include "drnsim/scene/triangle_soup.h"
 
@@ -16,6 +17,7 @@ namespace drnsim::scene {
 struct Scene {
   SceneSpec spec;
   TriangleSoup soup;
+  GeometryReport report;  ///< per mesh: unit and up axis applied, and why; warnings
 };
 
 /// Parses a scene file (no import). Relative paths resolve against the file's folder.
@@ -24,9 +26,11 @@ SceneSpec ParseSceneFile(const std::string& path);
 SceneSpec ParseSceneString(const std::string& yaml, const std::string& file,
                            const std::string& base_dir);
 
-/// Imports every mesh and extrudes every plan of `spec` into one soup. Throws InputError for a
-/// missing or unreadable mesh and for empty geometry.
-TriangleSoup BuildGeometry(const SceneSpec& spec);
+/// Imports every mesh and the SDF world and extrudes every plan of `spec` into one soup. Throws
+/// InputError for a missing or unreadable mesh or world and for empty geometry. Warnings (an
+/// SDF include that cannot be resolved, a mesh that looks like a side view) go to stderr, one
+/// line each, and into `report` with what was applied to each mesh.
+TriangleSoup BuildGeometry(const SceneSpec& spec, GeometryReport* report = nullptr);
 
 /// ParseSceneFile + BuildGeometry. `path_or_name` is a file, or the name of a scene shipped in
 /// scenes/ (e.g. "paper-single", the default scene).

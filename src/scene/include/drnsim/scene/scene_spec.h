@@ -46,6 +46,33 @@ struct MeshSource {
   Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();  ///< applied last, in metres, z up
   std::string material = "default";
   SourceRef ref;
+  /// The scene key that sets up_axis ("geometry.meshes[0].up_axis"), named by `scene info` and
+  /// by the side-view warning (docs/scene-format.md, "Up axis and units").
+  std::string up_axis_key;
+};
+
+/// Which of a Gazebo link's geometries an SDF world contributes (docs/scene-format.md,
+/// "geometry.sdf_world"): collisions by default, the shapes Gazebo's own physics and sensors
+/// collide with.
+enum class SdfGeometrySource { kCollision, kVisual };
+
+/// A material for the links whose scoped name ("model::nested::link") matches a glob.
+struct SdfMaterialRule {
+  std::string pattern;  ///< fnmatch glob; `*` also matches "::"
+  std::string material;
+  SourceRef ref;
+};
+
+/// A Gazebo SDF world (docs/scene-format.md, "geometry.sdf_world"), read through libsdformat.
+struct SdfWorldSource {
+  std::string path;  ///< the .world / .sdf file, resolved against the scene file's folder
+  /// Folders `model://NAME/...` resolves in (`DIR/NAME/...`), in order; $GAZEBO_MODEL_PATH's
+  /// folders are searched after these, at import.
+  std::vector<std::string> model_paths;
+  SdfGeometrySource geometry_source = SdfGeometrySource::kCollision;
+  std::vector<SdfMaterialRule> materials_by_name;  ///< first match wins; none → "default"
+  UpAxis mesh_up_axis = UpAxis::kAuto;             ///< up_axis of every mesh the world names
+  SourceRef ref;
 };
 
 /// A 2-D plan extruded into walls (full height) with optional floor and ceiling planes.
@@ -169,6 +196,7 @@ struct SceneSpec {
   std::string name;
   std::vector<MeshSource> meshes;
   std::vector<PlanSource> plans;
+  std::optional<SdfWorldSource> sdf_world;
   GridSpec grid;
   double uav_radius_m = 0.2;
   std::vector<UavStart> uavs;
