@@ -18,3 +18,9 @@ target_compile_definitions(cli_mutation_test PRIVATE DRNSIM_EXE="$<TARGET_FILE:d
 add_dependencies(cli_mutation_test drnsim)
 add_test(NAME cli_mutation_test COMMAND cli_mutation_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_mutation_test PROPERTIES LABELS "mutation" TIMEOUT 900 PROCESSORS 2)
+# The shipped SDF scene end to end (scene info, a short run) and a bad SDF world (exit 2).
+drnsim_add_test(cli_sdf_test
+  SOURCES sdf_cli_test.cc
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_sdf_test PRIVATE DRNSIM_EXE="$<TARGET_FILE:drnsim>")
+add_dependencies(cli_sdf_test drnsim)
