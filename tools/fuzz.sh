@@ -17,7 +17,7 @@ if ! [[ $seconds =~ ^[0-9]+$ ]]; then
   echo "usage: tools/fuzz.sh [SECONDS per target]" >&2
   exit 2
 fi
-read -r -a targets <<<"${FUZZ_TARGETS:-scene_file mission_config sweep_spec}"
+read -r -a targets <<<"${FUZZ_TARGETS:-scene_file sdf_world mission_config sweep_spec}"
 
 # shellcheck disable=SC2086  # FUZZ_CMAKE_ARGS is a list of words
 cmake --preset fuzz ${FUZZ_CMAKE_ARGS:-} >/dev/null
@@ -46,6 +46,7 @@ seed_corpus() {
   cp "$root"/tests/fuzz/seeds/"$t"/* "$dir"/
   case $t in
     scene_file) cp "$root"/scenes/*.yaml "$root"/tests/sweep/data/room.yaml "$dir"/ ;;
+    sdf_world) cp "$root"/assets/*/*.world "$root"/assets/*/worlds/*.world "$dir"/ ;;
     sweep_spec)
       cp "$root"/tests/sweep/data/tiny.yaml "$dir"/
       # The sweep file of docs/scale-out.md (its first ```yaml block).

@@ -378,7 +378,7 @@ SceneSpec ParseSceneString(const std::string& yaml, const std::string& file,
     }
     if (spec.meshes.empty() && spec.plans.empty() && !spec.sdf_world)
       ThrowInputError(file, root.Has("geometry") ? root.LineOf("geometry") : 0, "geometry",
-                      "no meshes, no plans and no sdf_world",
+                      "no meshes and no plans (and no sdf_world)",
                       "at least one entry in geometry.meshes or geometry.plans, or "
                       "geometry.sdf_world");
     geo.Finish();

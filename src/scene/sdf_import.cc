@@ -114,8 +114,8 @@ class Importer {
     }
     for (const auto& e : errors) {
       const std::string where =
-          fmt::format("{}:{}", e.FilePath() ? *e.FilePath() : src_.path,
-                      e.LineNumber() ? std::to_string(*e.LineNumber()) : std::string("?"));
+          (e.FilePath() ? *e.FilePath() : src_.path) +
+          (e.LineNumber() ? ":" + std::to_string(*e.LineNumber()) : std::string());
       if (e.Code() == sdf::ErrorCode::URI_LOOKUP) {
         Warn(
             fmt::format("{}: an <include> skipped: {} (drnsim never downloads; model paths: "

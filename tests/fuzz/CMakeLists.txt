@@ -12,5 +12,6 @@ function(drnsim_add_fuzzer name)
 endfunction()
 
 drnsim_add_fuzzer(fuzz_scene_file SOURCES fuzz_scene_file.cc DEPS drnsim::scene)
+drnsim_add_fuzzer(fuzz_sdf_world SOURCES fuzz_sdf_world.cc DEPS drnsim::scene)
 drnsim_add_fuzzer(fuzz_mission_config SOURCES fuzz_mission_config.cc DEPS drnsim::mission)
 drnsim_add_fuzzer(fuzz_sweep_spec SOURCES fuzz_sweep_spec.cc DEPS drnsim::sweep)
