@@ -338,6 +338,44 @@ TEST(SdfImport, BadSdfIsAnErrorNamingTheFile) {
               HasSubstr("one of: collision, visual"));
 }
 
+// Gazebo reads a COLLADA file's data z-up whatever its <up_axis> says; drnsim honours the tag
+// unless told otherwise. A Y_UP-tagged triangle (0,0,0), (1,0,0), (0,0,2): by its tag, raw y is
+// up (the triangle lies flat, 2 m deep in y); with sdf_mesh_up_axis: z, as Gazebo reads it,
+// 2 m tall.
+TEST(SdfImport, GazeboYUpColladaNeedsUpAxisZ) {
+  const std::string dir = test::TempDir();
+  WriteText(dir + "/tri.dae", R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="meter" meter="1"/><up_axis>Y_UP</up_axis></asset>
+  <library_geometries><geometry id="g"><mesh>
+    <source id="p"><float_array id="pa" count="9">0 0 0 1 0 0 0 0 2</float_array>
+      <technique_common><accessor source="#pa" count="3" stride="3"><param name="X" type="float"/>
+      <param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common>
+    </source>
+    <vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+    <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n"><instance_geometry url="#g"/></node>
+  </visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+)");
+  const std::string world = World(R"(<model name='m'><static>true</static><link name='l'>
+      <collision name='c'><geometry><mesh><uri>tri.dae</uri></mesh></geometry></collision>
+      </link></model>)");
+  Loaded tagged = LoadWorld(dir, world);
+  EXPECT_NEAR(tagged.soup.Bounds().extent().z(), 0.0, 1e-6);
+  EXPECT_NEAR(tagged.soup.Bounds().extent().y(), 2.0, 1e-6);
+  ASSERT_EQ(tagged.report.meshes.size(), 1u);
+  EXPECT_EQ(tagged.report.meshes[0].up_axis, 'y');
+  EXPECT_THAT(tagged.report.meshes[0].up_why, HasSubstr("<up_axis>Y_UP"));
+
+  Loaded gazebo = LoadWorld(dir, world, "  sdf_mesh_up_axis: z\n");
+  EXPECT_NEAR(gazebo.soup.Bounds().extent().z(), 2.0, 1e-6);
+  EXPECT_EQ(gazebo.report.meshes[0].up_axis, 'z');
+  EXPECT_THAT(gazebo.report.meshes[0].up_why, HasSubstr("geometry.sdf_mesh_up_axis: z"));
+}
+
 // The shipped hector world names the same COLLADA file as scenes/hector_small_indoor.yaml
 // with an identity pose and scale 1: the soup is the plain mesh's, vertex for vertex.
 TEST(SdfImport, HectorWorldEqualsThePlainMesh) {
