@@ -5,8 +5,9 @@
 // numbers, junk bytes, truncation, special files such as /dev/zero for file-valued keys), and
 // runs each one: `drnsim scene info MUTANT` for scenes, `drnsim run ROOM --config MUTANT` with
 // one short run for configs. Every mutant must end with exit code 0 (still valid) or 2 (one
-// line "drnsim: error: ..."), never a signal, never "internal error", within a time cap and
-// under an address-space cap. A failure prints the mutant and its command.
+// line "drnsim: error: ...", after any "drnsim: warning: ..." lines), never a signal, never
+// "internal error", within a time cap and under an address-space cap. A failure prints the mutant
+// and its command.
 //
 // Under the address sanitizer (CI's asan preset) half of the mutants run, without the
 // address-space cap (ASan reserves terabytes of shadow memory) and with a longer time cap.
@@ -601,7 +602,12 @@ mapping:
     argv.insert(argv.end(), m.args.begin(), m.args.end());
     Outcome o{drnsim::test::RunProcess(argv, lim), ""};
     const auto& r = o.result;
-    const size_t lines = std::count(r.out.begin(), r.out.end(), '\n');
+    // The geometry's warnings (an SDF include skipped, a side view: docs/scene-format.md) may
+    // come first, one line each; then the one error line.
+    std::string_view err(r.out);
+    while (err.starts_with("drnsim: warning: ") && err.find('\n') != std::string_view::npos)
+      err.remove_prefix(err.find('\n') + 1);
+    const size_t lines = std::count(err.begin(), err.end(), '\n');
     if (r.timed_out)
       o.problem = fmt::format("killed at the time cap of {} s", kTimeCap_s);
     else if (r.signal)
@@ -610,7 +616,7 @@ mapping:
       o.problem = fmt::format("exit code {}", r.exit_code);
     else if (r.out.find("internal error") != std::string::npos)
       o.problem = "an internal error";
-    else if (r.exit_code == 2 && (r.out.rfind("drnsim: error: ", 0) != 0 || lines != 1))
+    else if (r.exit_code == 2 && (!err.starts_with("drnsim: error: ") || lines != 1))
       o.problem = "exit code 2 without a one-line 'drnsim: error: ' message";
     return o;
   }

@@ -128,8 +128,9 @@ TEST(StrictInput, BadInputExitsWithCode2AndNamesTheKey) {
        "flight.yaml:16: key 'flight.mass_kg': got -1, expected a finite value > 0 kg"},
       {"misspelt geometry key",
        {"scene", "info", dir + "/misspelt.yaml"},
-       "misspelt.yaml:2: key 'geometry.mehses': got an unknown key, expected one of: meshes, "
-       "plans"},
+       "misspelt.yaml:2: key 'geometry.mehses': got an unknown key, expected one of: "
+       "geometry_source, materials_by_name, meshes, model_paths, plans, sdf_mesh_up_axis, "
+       "sdf_world"},
       {"--set names the override",
        {"run", dir + "/room.yaml", "--set", "radar.range_m=abc", "--out", dir + "/o1"},
        "--set radar.range_m=abc: key 'radar.range_m': got 'abc', expected a finite number"},

@@ -118,9 +118,10 @@ TEST(SceneFile, DuplicateKeysAreRefused) {
 
 // A misspelt key is reported as unknown, not as the absence of the key it was meant to be.
 TEST(SceneFile, UnknownKeysComeBeforeSemanticChecks) {
-  EXPECT_EQ(
-      ParseError("geometry:\n  mehses:\n    - file: a.obj\n"),
-      "bad.yaml:2: key 'geometry.mehses': got an unknown key, expected one of: meshes, plans");
+  EXPECT_EQ(ParseError("geometry:\n  mehses:\n    - file: a.obj\n"),
+            "bad.yaml:2: key 'geometry.mehses': got an unknown key, expected one of: "
+            "geometry_source, materials_by_name, meshes, model_paths, plans, "
+            "sdf_mesh_up_axis, sdf_world");
   EXPECT_THAT(ParseError("geometry:\n  plans:\n    - {asci: x}\n"),
               HasSubstr("key 'geometry.plans[0].asci': got an unknown key"));
   EXPECT_THAT(ParseError("geometry:\n  meshes:\n    - {fiel: a.obj}\n"),
