@@ -10,13 +10,17 @@ geometry:
   materials_by_name:
     - {pattern: "*::Wall_*", material: wall}
 grid:
-  cell_m: 0.5  # 31 x 22 cells over the 15.15 m x 10.70 m house
+  # 61 x 43 cells over the 15.15 m x 10.70 m house. At 0.5 m the doorways (0.8-0.9 m, not aligned
+  # with the cells) close and the south room is cut off from the rest (`drnsim scene info` shows
+  # the regions); at 0.25 m the house is one region, and the sphere sweeps (r = 0.2 m > Δ/2)
+  # decide the moves beside walls.
+  cell_m: 0.25
   altitude_m: 1.0  # above the tables (0.78 m), below the walls (2.5 m)
 uav:
   radius_m: 0.2
 # Starts in the large south room; the target in the north-east room.
 uavs:
-  - {cell: [10, 5]}
-  - {cell: [12, 5]}
+  - {cell: [21, 11]}
+  - {cell: [25, 11]}
 targets:
-  - {name: north_east, cell: [29, 19]}
+  - {name: north_east, cell: [58, 38]}

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 
@@ -11,6 +12,7 @@
 #include "drnsim/experiment/monte_carlo.h"
 #include "drnsim/experiment/result_files.h"
 #include "drnsim/experiment/run_directory.h"
+#include "drnsim/experiment/run_report.h"
 #include "drnsim/scene/scene_file.h"
 #include "drnsim/sensing/radar_cache_file.h"
 #include "stop_handling.h"
@@ -115,6 +117,8 @@ void AddRunCommand(CLI::App& app) {
     build.progress = !common.quiet;
     if (config.disk_cache && !args->no_cache) build.disk_cache_dir = sensing::DefaultCacheDir();
     auto world = mission::BuildMissionWorld(model, config, build);
+    for (const auto& w : experiment::PreRunWarnings(*world, config))
+      fmt::print(stderr, "warning: {}\n", w);
     experiment::MonteCarloOptions opt;
     opt.out_dir = out;
     opt.resume = resume;
@@ -133,10 +137,13 @@ void AddRunCommand(CLI::App& app) {
     SaveCache(*world);
     experiment::WriteMonteCarloOutputs(out, *world, config, mc, scene);
     fmt::print("{}", experiment::SrTable(mc, config));
-    fmt::print(
-        "mean k_hat {:.2f}; {}; {} UAV-steps in {:.2f} s ({:.0f} UAV-steps/s); results in {}\n",
-        mc.sr.mean_khat, experiment::WorldBuildLine(*world), mc.uav_steps, mc.wall_s,
-        mc.wall_s > 0 ? double(mc.uav_steps) / mc.wall_s : 0.0, out);
+    const experiment::RunReport report = experiment::MakeRunReport(mc, *world, config);
+    fmt::print("{}", experiment::RunReportText(report, mc));
+    fmt::print("{}; {} UAV-steps in {:.2f} s ({:.0f} UAV-steps/s); results in {}\n",
+               experiment::WorldBuildLine(*world), mc.uav_steps, mc.wall_s,
+               mc.wall_s > 0 ? double(mc.uav_steps) / mc.wall_s : 0.0, out);
+    std::fflush(stdout);
+    for (const auto& w : report.warnings) fmt::print(stderr, "warning: {}\n", w);
   });
 }
 

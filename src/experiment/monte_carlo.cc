@@ -65,6 +65,8 @@ std::string RunResultJson(const mission::RunResult& r, const std::string& config
   j["uav_steps"] = r.uav_steps;
   j["obstacle_hits"] = r.obstacle_hits;
   j["refused_moves"] = r.refused_moves;
+  j["target_decoded_episodes"] = r.target_decoded_episodes;
+  j["cells_visited"] = r.cells_visited;
   j["physics_steps"] = r.physics_steps;
   j["flight_timeouts"] = r.flight_timeouts;
   j["wall_collisions"] = r.wall_collisions;
@@ -116,6 +118,11 @@ RunRecord ReadRunRecord(const std::string& text, const std::string& file,
     r.uav_steps = j.at("uav_steps").get<int64_t>();
     r.obstacle_hits = j.at("obstacle_hits").get<int64_t>();
     r.refused_moves = j.at("refused_moves").get<int64_t>();
+    // Counters added after the first records (run_report.h): absent in older ones, which then
+    // report no decodes and no visited cells.
+    if (j.contains("target_decoded_episodes"))
+      r.target_decoded_episodes = j.at("target_decoded_episodes").get<std::vector<int>>();
+    if (j.contains("cells_visited")) r.cells_visited = j.at("cells_visited").get<int64_t>();
     r.physics_steps = j.at("physics_steps").get<int64_t>();
     r.flight_timeouts = j.at("flight_timeouts").get<int64_t>();
     r.wall_collisions = j.at("wall_collisions").get<int64_t>();

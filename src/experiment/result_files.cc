@@ -1,5 +1,7 @@
 #include "drnsim/experiment/result_files.h"
 
+#include "drnsim/experiment/run_report.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -233,6 +235,22 @@ void WriteMonteCarloOutputs(const std::string& dir, const mission::MissionWorld&
     j["assignment"] = mission::ToString(config.assignment);
     j["assign_instants"] = instants;
     j["shared_target_fraction"] = instants ? double(shared) / double(instants) : 0.0;
+  }
+  {  // What the run tells about itself (run_report.h).
+    const RunReport rep = MakeRunReport(mc, world, config);
+    nlohmann::json targets = nlohmann::json::array();
+    for (const auto& t : rep.targets)
+      targets.push_back({{"name", t.name},
+                         {"found_fraction", t.found_fraction},
+                         {"decoded_fraction", t.decoded_fraction}});
+    j["outcome"] = {{"targets", targets},
+                    {"successful_episodes", rep.successful_episodes},
+                    {"episodes", rep.episodes},
+                    {"reachable_free_cells", rep.reachable_free_cells},
+                    {"mean_cells_visited", rep.mean_cells_visited},
+                    {"visited_reachable_fraction", rep.visited_reachable_fraction},
+                    {"refused_fraction", rep.refused_fraction},
+                    {"warnings", rep.warnings}};
   }
   j["mode"] = mission::ToString(config.mode);
   if (config.mode == mission::Mode::kFlight) {

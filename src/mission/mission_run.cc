@@ -90,11 +90,13 @@ struct MissionRun::Impl {
   std::vector<uint8_t> blocked;
   RunResult result;
   // The targets this episode (docs/model.md §6.1) and the last measurement of each by each UAV.
-  std::vector<uint8_t> found;    // per target: 0, 1 found, 2 found during this step
-  std::vector<uint8_t> decoded;  // [uav][t]
-  std::vector<double> rssi;      // [uav][t], dBm
-  std::vector<double> r_d_of;    // [uav][t], the detection reward η r_d
-  TaskAssignment assignment;     // 0. (docs/model.md §6)
+  std::vector<uint8_t> found;                 // per target: 0, 1 found, 2 found during this step
+  std::vector<uint8_t> decoded;               // [uav][t]
+  std::vector<uint8_t> decoded_this_episode;  // [t]: some UAV decoded t in this episode
+  std::vector<uint8_t> visited;               // [cell]: some UAV stood there in this run
+  std::vector<double> rssi;                   // [uav][t], dBm
+  std::vector<double> r_d_of;                 // [uav][t], the detection reward η r_d
+  TaskAssignment assignment;                  // 0. (docs/model.md §6)
   grid::ResolvedMoves moves;
   int e = 0;  // episode, 1-based
   int k = 0;  // steps taken in this episode
@@ -167,6 +169,9 @@ struct MissionRun::Impl {
     result.run = run;
     result.khat.assign(static_cast<size_t>(c.episodes), -1);
     result.num_targets = T;
+    result.target_decoded_episodes.assign(static_cast<size_t>(T), 0);
+    decoded_this_episode.assign(static_cast<size_t>(T), 0);
+    visited.assign(static_cast<size_t>(g.num_cells()), 0);
     if (multi) result.found_step.assign(static_cast<size_t>(c.episodes) * T, -1);
     // The IS series grow by one value per step of a recorded episode: room for all of them now,
     // so that the step loop never allocates (docs/architecture.md, "Model vs state").
@@ -272,6 +277,8 @@ struct MissionRun::Impl {
       u.belief.Reset();
     }
     if (flight_mode) flight->BeginEpisode();
+    std::fill(decoded_this_episode.begin(), decoded_this_episode.end(), 0);
+    for (const auto& u : uavs) NoteVisited(u.cell);
     if (multi) {
       std::fill(found.begin(), found.end(), 0);
       assignment.BeginEpisode();
@@ -526,6 +533,7 @@ struct MissionRun::Impl {
   //    target found, after which the assignment releases the UAVs of found targets — and IS (eqs.
   //    27–28) when recorded.
   void SuccessAndIs() {
+    NoteCoverage();
     bool all_arrived = true;
     if (multi) {
       double team_r_d = 0;
@@ -556,6 +564,23 @@ struct MissionRun::Impl {
       result.is_mean_uav.push_back(sum / M);
       mapping::FuseTeamLogOdds(belief_ptrs, team_log_odds);
       result.is_team.push_back(is_eval.EvaluateLogOdds(team_log_odds).total());
+    }
+  }
+
+  // What a failed run is explained by (RunResult::target_decoded_episodes, cells_visited).
+  void NoteVisited(grid::CellId c) {
+    auto& v = visited[static_cast<size_t>(c)];
+    result.cells_visited += v == 0;
+    v = 1;
+  }
+  void NoteCoverage() {
+    for (const auto& u : uavs) NoteVisited(u.cell);
+    for (int t = 0; t < T; ++t) {
+      bool heard = multi && found[static_cast<size_t>(t)] != 0;
+      for (int i = 0; i < M && !heard; ++i) heard = decoded[static_cast<size_t>(i) * T + t] != 0;
+      auto& d = decoded_this_episode[static_cast<size_t>(t)];
+      if (heard && !d) ++result.target_decoded_episodes[static_cast<size_t>(t)];
+      d = d || heard;
     }
   }
 

@@ -27,11 +27,11 @@ void WriteMonteCarloOutputs(const std::string& dir, const mission::MissionWorld&
                             const mission::MissionConfig& config, const MonteCarloResult& mc,
                             const std::string& scene_name);
 
-/// The SR table printed by `drnsim run` (selected episodes, both readings with 95 % CI).
 /// The world's build for the final line of `drnsim run`: "world built in 2.1 s (3.9 s CPU);
 /// radar cache 1,234 of 5,678 entries traced (1,200 during the runs), 4,444 from disk".
 std::string WorldBuildLine(const mission::MissionWorld& world);
 
+/// The SR table printed by `drnsim run` (selected episodes, both readings with 95 % CI).
 std::string SrTable(const MonteCarloResult& mc, const mission::MissionConfig& config);
 
 }  // namespace drnsim::experiment

@@ -35,6 +35,10 @@ struct RunResult {
   int64_t uav_steps = 0;
   int64_t obstacle_hits = 0;  ///< blocked moves penalised (docs/model.md §5)
   int64_t refused_moves = 0;  ///< moves refused because another UAV held the cell
+  /// Per target: the episodes in which some UAV decoded its radio at least once (a found target
+  /// counts as decoded); with cells_visited, what a run that fails says about why.
+  std::vector<int> target_decoded_episodes;
+  int64_t cells_visited = 0;  ///< distinct cells some UAV stood on, over all episodes
   // Flight mode only (docs/flight.md).
   int64_t physics_steps = 0;    ///< Bullet steps over all episodes
   int64_t flight_timeouts = 0;  ///< mission steps in which some UAV did not arrive in time
