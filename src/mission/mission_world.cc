@@ -294,11 +294,11 @@ std::shared_ptr<const MissionWorld> BuildMissionWorld(std::shared_ptr<const grid
     // here in parallel rather than one by one there.
     if (options.radar_cache == sensing::RadarCacheFill::kEager || !params.radar_noise) {
       const sensing::RadarCache& c = *cache;
-      const double todo =
+      const double to_trace =
           static_cast<double>(c.num_entries() - static_cast<size_t>(c.num_filled()));
       steps.Run(
           "radar cache", [&] { c.TraceAll(threads); },
-          [&] { return todo > 0 ? static_cast<double>(c.num_traced()) / todo : 1.0; });
+          [&] { return to_trace > 0 ? static_cast<double>(c.num_traced()) / to_trace : 1.0; });
     }
     w->radar_cache_traced_in_build = static_cast<size_t>(cache->num_traced());
     w->radar_cache = std::move(cache);
