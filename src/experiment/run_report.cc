@@ -75,13 +75,9 @@ RunReport MakeRunReport(const MonteCarloResult& mc, const mission::MissionWorld&
                            static_cast<double>(found[static_cast<size_t>(t)]) / n_ep,
                            static_cast<double>(decoded[static_cast<size_t>(t)]) / n_ep});
 
-  const auto& reach = world.reachability;
-  std::vector<uint8_t> flown(reach.component_size.size(), 0);
-  for (const grid::CellId s : FlyingStarts(world, config)) {
-    const auto k = static_cast<size_t>(reach.component[static_cast<size_t>(s)]);
-    if (!flown[k]) rep.reachable_free_cells += reach.component_size[k];
-    flown[k] = 1;
-  }
+  const std::vector<uint8_t> flown = mission::FlownRegions(world, config.uavs);
+  for (size_t k = 0; k < flown.size(); ++k)
+    rep.reachable_free_cells += flown[k] ? world.reachability.component_size[k] : 0;
   rep.mean_cells_visited =
       mc.runs.empty() ? 0.0 : static_cast<double>(visited) / static_cast<double>(mc.runs.size());
   rep.visited_reachable_fraction =

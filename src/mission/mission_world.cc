@@ -144,6 +144,15 @@ void CheckSceneFitsConfig(const grid::GridModel& model, const MissionConfig& con
     ThrowInputError(spec.file, 0, "targets", "no targets", "at least one target");
 }
 
+std::vector<uint8_t> FlownRegions(const MissionWorld& world, int uavs) {
+  const auto& starts = world.model->uav_starts();
+  const auto& r = world.reachability;
+  std::vector<uint8_t> flown(r.component_size.size(), 0);
+  for (size_t i = 0; i < starts.size() && i < static_cast<size_t>(uavs); ++i)
+    flown[static_cast<size_t>(r.component[static_cast<size_t>(starts[i].cell)])] = 1;
+  return flown;
+}
+
 void CheckTargetsReachable(const MissionWorld& world, const MissionConfig& config) {
   const auto& model = *world.model;
   const auto& spec = model.spec();
@@ -152,14 +161,9 @@ void CheckTargetsReachable(const MissionWorld& world, const MissionConfig& confi
   const auto& r = world.reachability;
   const size_t flying = std::min(model.uav_starts().size(), static_cast<size_t>(config.uavs));
   // The regions the flying UAVs start in, and their free cells (for the message).
-  std::vector<uint8_t> flown(r.component_size.size(), 0);
+  const std::vector<uint8_t> flown = FlownRegions(world, config.uavs);
   int flown_cells = 0;
-  for (size_t i = 0; i < flying; ++i) {
-    const auto k =
-        static_cast<size_t>(r.component[static_cast<size_t>(model.uav_starts()[i].cell)]);
-    if (!flown[k]) flown_cells += r.component_size[k];
-    flown[k] = 1;
-  }
+  for (size_t k = 0; k < flown.size(); ++k) flown_cells += flown[k] ? r.component_size[k] : 0;
   for (size_t t = 0; t < model.targets().size(); ++t) {
     const auto& target = model.targets()[t];
     const auto k = static_cast<size_t>(r.component[static_cast<size_t>(target.cell)]);

@@ -145,6 +145,10 @@ scene::RadarParams RadarParamsFor(const scene::RadarParams& scene_radar, double 
 /// starts or no target.
 void CheckSceneFitsConfig(const grid::GridModel& model, const MissionConfig& config);
 
+/// Per region of world.reachability: 1 when one of the first `uavs` UAV starts (the flying UAVs)
+/// lies in it.
+std::vector<uint8_t> FlownRegions(const MissionWorld& world, int uavs);
+
 /// Throws InputError naming the target's file, line and key when a target lies in a region that
 /// none of the `config.uavs` flying UAVs' starts reaches (docs/grid.md, "Reachability"), unless
 /// the scene's grid.unreachable_targets is `allow`.
